@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.18)
+project(cablenav VERSION 0.1.0 LANGUAGES CXX)
+
+option(CABLENAV_BUILD_TESTS "Build the C++ tests" ON)
+option(CABLENAV_BUILD_PYTHON "Build the Python module cablenav._core" OFF)
+option(CABLENAV_BUILD_BENCHMARKS "Build the benchmark executables" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost REQUIRED COMPONENTS program_options)
+
+# Debian's OMPL 1.5.2 config exports variables, not a target: wrap it once here.
+find_package(ompl REQUIRED)
+add_library(cablenav_ompl INTERFACE)
+target_include_directories(cablenav_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(cablenav_ompl INTERFACE ${OMPL_LIBRARIES} Eigen3::Eigen)
+add_library(cablenav::ompl ALIAS cablenav_ompl)
+
+# model: Eigen only
+add_library(cablenav_model
+  src/model/Pose.cpp
+  src/model/WrenchEllipsoid.cpp
+  src/model/HexapodModel.cpp
+  src/model/Feasibility.cpp)
+target_include_directories(cablenav_model PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(cablenav_model PUBLIC Eigen3::Eigen)
+add_library(cablenav::model ALIAS cablenav_model)
+
+# problem: problem files, and (from the manifold issue on) setups and verification
+add_library(cablenav_problem
+  src/problem/ProblemFile.cpp
+  src/problem/Evaluate.cpp)
+target_link_libraries(cablenav_problem PUBLIC cablenav_model PRIVATE Boost::program_options)
+add_library(cablenav::problem ALIAS cablenav_problem)
+
+set(CABLENAV_LIBRARIES cablenav_model cablenav_problem)
+
+if(CABLENAV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()
+if(CABLENAV_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(CABLENAV_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS ${CABLENAV_LIBRARIES} EXPORT cablenavTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/cablenav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT cablenavTargets NAMESPACE cablenav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cablenav)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/cablenavConfig.cmake.in
+  "@PACKAGE_INIT@\ninclude(CMakeFindDependencyMacro)\nfind_dependency(Eigen3)\ninclude(\"\${CMAKE_CURRENT_LIST_DIR}/cablenavTargets.cmake\")\n")
+configure_package_config_file(${CMAKE_CURRENT_BINARY_DIR}/cablenavConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/cablenavConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cablenav)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cablenavConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cablenavConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/cablenavConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cablenav)

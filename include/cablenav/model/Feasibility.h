@@ -1,0 +1,65 @@
+#pragma once
+
+#include <array>
+
+#include <Eigen/LU>
+
+#include "cablenav/model/HexapodModel.h"
+#include "cablenav/model/Types.h"
+
+namespace cablenav::model
+{
+    namespace magic
+    {
+        /// J (with its moment rows divided by the model's characteristic length) whose reciprocal condition
+        /// number estimate is below this is treated as singular: the pose is infeasible.
+        constexpr double singularRcond = 1e-12;
+    }  // namespace magic
+
+    /// \brief Scratch data of one pose (Pinocchio-style "data"): everything the closed-form evaluation
+    /// computes, in the base frame F1. Reusable across poses; nothing here allocates.
+    struct HexapodData
+    {
+        Mat3 R;                    ///< base_R_platform
+        std::array<Mat3, 3> D_R;   ///< dR/dphi, dR/dtheta, dR/dsigma
+        Mat36 d;                   ///< cable vectors d_i = p + R b_i - a_i (Eq. 1), columns
+        Vec6 l;                    ///< cable lengths (Eq. 2)
+        Mat36 u;                   ///< unit cable vectors
+        Mat6 J;                    ///< screw Jacobian [u_i ; a_i x u_i], J f = w
+        double detJ = 0;           ///< det J (user units)
+        double rcondJ = 0;         ///< reciprocal condition estimate of J with moment rows scaled
+        bool singular = true;      ///< rcondJ < magic::singularRcond
+        Eigen::PartialPivLU<Mat6> lu;
+        Vec3 c;                    ///< load point in F1, p + R g
+        Vec6 w0;                   ///< wrench ellipsoid centre in F1 (Eq. 20; plus contact, Eq. 22)
+        Mat6 Einv;                 ///< inverse shape in F1 (Eq. 21; Minkowski bound, Eq. 23)
+        Mat6 Jinv;                 ///< J⁻¹
+        Vec6 f0;                   ///< J⁻¹ w0
+        Vec6 v;                    ///< v_ii = sqrt((J⁻¹ E⁻¹ J⁻ᵀ)_ii)
+        Vec6 fmin;                 ///< f0 - v
+        Vec6 fmax;                 ///< f0 + v
+        Margins margins;           ///< l-l_lo (6), l_hi-l (6), fmin-f_lo (6), f_hi-fmax (6)
+        double minMargin = 0;      ///< smallest margin (mixed units: length and force)
+        int argMinMargin = 0;      ///< its index in margins
+        bool feasible = false;     ///< all margins > 0 and J not singular
+
+        Eigen::Matrix<double, 6, 6> Dq_l;         ///< d l / d q (row i: cable i)
+        Eigen::Matrix<double, 6, 6> Dq_f0;        ///< d f0 / d q
+        Eigen::Matrix<double, 6, 6> Dq_v;         ///< d v / d q
+        Eigen::Matrix<double, 24, 6> Dq_margins;  ///< d margins / d q
+    };
+
+    /// \brief Cable vectors, lengths, unit vectors, rotation (and its derivatives) and the screw Jacobian.
+    void computeKinematics(const HexapodModel &model, const Pose &q, HexapodData &data);
+
+    /// \brief The closed-form wrench-feasibility evaluation of navigation-manifold.md §3 at q (calls
+    /// computeKinematics). A singular J gives f0 = 0, v = +inf, tension margins -inf: never NaN.
+    void computeFeasibility(const HexapodModel &model, const Pose &q, HexapodData &data);
+
+    /// \brief After computeFeasibility at the same q: analytic derivatives Dq_l, Dq_f0, Dq_v, Dq_margins.
+    /// Not meaningful when data.singular.
+    void computeFeasibilityDerivatives(const HexapodModel &model, HexapodData &data);
+
+    /// \brief Name of margin k (0..23), e.g. "fmin3 - f_lo" (1-based cable numbers).
+    const char *marginName(int k);
+}  // namespace cablenav::model

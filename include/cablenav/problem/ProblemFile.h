@@ -1,0 +1,90 @@
+#pragma once
+
+#include <array>
+#include <istream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cablenav/model/HexapodModel.h"
+#include "cablenav/model/Types.h"
+
+namespace cablenav::problem
+{
+    /// \brief Which subset of the pose space a motion is restricted to.
+    enum class MotionType
+    {
+        Free,    ///< all six pose coordinates move
+        Slice,   ///< the coordinates in Problem::fixed are held at the start's values
+        Sphere   ///< the sphere task of Eq. 17, lambda = (alpha1, alpha2)
+    };
+
+    /// \brief Path cost metric.
+    enum class CostType
+    {
+        SO3,         ///< geodesic angle |log(Raᵀ Rb)| (rad)
+        Euclidean,   ///< Euclidean distance of pose coordinates (angles wrapped)
+        GreatCircle  ///< great-circle distance on the task sphere (length unit)
+    };
+
+    std::string toString(MotionType m);
+    std::string toString(CostType c);
+
+    /// \brief The sphere task of Eq. 17: p = center + radius (cos a2 cos a1, cos a2 sin a1, -sin a2),
+    /// phi = a1 - pi, theta = pi/2 - a2, sigma = 0 (or free).
+    struct SphereTask
+    {
+        Vec3 center = Vec3::Zero();
+        double radius = 0;
+        bool torsionFree = false;
+
+        /// \brief Pose for lambda = (a1, a2) and torsion sigma (0 unless torsionFree).
+        Pose pose(double a1, double a2, double sigma = 0.0) const;
+        /// \brief Distance of a pose from the task (position off the sphere, orientation off Eq. 17); 0 on it.
+        double residual(const Pose &q) const;
+        /// \brief lambda = (a1, a2) of a pose on the sphere (from its position).
+        std::array<double, 2> lambda(const Pose &q) const;
+    };
+
+    /// \brief Everything a problem file says: the robot and its load (model), the query and the task.
+    /// Lengths are in the file's units (mm by default, moments N·length unit), angles in rad.
+    struct Problem
+    {
+        std::string file;   ///< path the problem was read from
+        std::string name;
+        std::string units = "mm";   ///< "mm" or "m": the length unit of every length in the file
+        std::shared_ptr<const model::HexapodModel> model;
+        Pose start = Pose::Zero();
+        Pose goal = Pose::Zero();
+        MotionType motion = MotionType::Free;
+        std::array<bool, 6> fixed{};   ///< slice: which pose coordinates are held at the start's values
+        SphereTask sphere;
+        CostType cost = CostType::SO3;
+        std::string manifold;             ///< "full" | "reduced" | "" (the default of the manifold layer)
+        double clearanceTension = -1;     ///< N; < 0: the manifold layer's default
+        double clearanceLength = -1;      ///< length unit; < 0: the manifold layer's default
+        /// keys of the other sections ([space], [planner], [benchmark], ...) as "section.key" -> value
+        std::map<std::string, std::string> sections;
+        /// every [problem] key as given in the file (after comment stripping)
+        std::map<std::string, std::string> keys;
+
+        /// \brief Number of pose coordinates the motion leaves free (6, 6 - fixed, 2 or 3 on the sphere).
+        unsigned int motionDimension() const;
+    };
+
+    /// \brief Read a problem file; throws ProblemFileError (naming file, key, expected form) on bad input.
+    Problem loadProblem(const std::string &path);
+
+    /// \brief Parse problem text; \p name stands for the file name in error messages.
+    Problem parseProblem(std::istream &in, const std::string &name);
+
+    /// \brief The keys recognised in [problem] (for documentation and error messages).
+    const std::vector<std::string> &problemKeys();
+
+    /// \brief Parse whitespace-separated finite numbers; throws ProblemFileError(file, key, ...) unless
+    /// their count is one of \p counts.
+    std::vector<double> parseNumbers(const std::string &text, const std::string &file, const std::string &key,
+                                     const std::vector<std::size_t> &counts);
+}  // namespace cablenav::problem

@@ -1,0 +1,154 @@
+#include "cablenav/model/Feasibility.h"
+
+#include <cmath>
+#include <limits>
+
+#include "cablenav/model/WrenchEllipsoid.h"
+
+namespace cablenav::model
+{
+    void computeKinematics(const HexapodModel &model, const Pose &q, HexapodData &data)
+    {
+        rotationWithDerivatives(model.orientation(), q[3], q[4], q[5], data.R, data.D_R);
+        const Vec3 p = q.head<3>();
+        const auto &a = model.base();
+        const auto &b = model.platform();
+        for (int i = 0; i < 6; ++i)
+        {
+            data.d.col(i) = p + data.R * b[i] - a[i];  // Eq. 1
+            data.l[i] = data.d.col(i).norm();          // Eq. 2
+            data.u.col(i) = data.d.col(i) / data.l[i];
+            data.J.block<3, 1>(0, i) = data.u.col(i);
+            data.J.block<3, 1>(3, i) = a[i].cross(Vec3(data.u.col(i)));
+        }
+    }
+
+    void computeFeasibility(const HexapodModel &model, const Pose &q, HexapodData &data)
+    {
+        computeKinematics(model, q, data);
+        const CableLimits &lim = model.limits();
+
+        // wrench set in F1
+        data.c = q.head<3>() + data.R * model.loadPoint();
+        data.w0 = wrenchToBase(model.load().center, data.c);  // Eq. 20
+        Mat6 T = Mat6::Identity();
+        T.block<3, 3>(3, 0) = skew(data.c);
+        data.Einv = T * model.loadShapeInverse() * T.transpose();  // inverse of Eq. 21
+        if (model.contact())
+        {
+            data.w0 += model.contact()->center;                               // Eq. 22
+            data.Einv = 2.0 * (data.Einv + model.contactShapeInverse());  // inverse of Eq. 23
+        }
+
+        data.margins.segment<6>(0) = data.l - lim.lengthLo;
+        data.margins.segment<6>(6) = lim.lengthHi - data.l;
+
+        Mat6 Js = data.J;
+        Js.bottomRows<3>() /= model.characteristicLength();
+        data.lu.compute(data.J);
+        data.detJ = data.lu.determinant();
+        {
+            Eigen::PartialPivLU<Mat6> lus(Js);
+            data.rcondJ = lus.rcond();
+        }
+        data.singular = !(data.rcondJ >= magic::singularRcond) || !data.l.allFinite() || data.l.minCoeff() <= 0;
+        if (data.singular)
+        {
+            const double inf = std::numeric_limits<double>::infinity();
+            data.Jinv.setZero();
+            data.f0.setZero();
+            data.v.setConstant(inf);
+            data.fmin.setConstant(-inf);
+            data.fmax.setConstant(inf);
+            data.margins.segment<12>(12).setConstant(-inf);
+            if (!data.l.allFinite())
+                data.margins.head<12>().setConstant(-inf);
+        }
+        else
+        {
+            data.Jinv = data.lu.inverse();
+            data.f0 = data.Jinv * data.w0;
+            const Mat6 JE = data.Jinv * data.Einv;
+            for (int i = 0; i < 6; ++i)
+                data.v[i] = std::sqrt(std::max(0.0, JE.row(i).dot(data.Jinv.row(i))));
+            data.fmin = data.f0 - data.v;
+            data.fmax = data.f0 + data.v;
+            data.margins.segment<6>(12) = data.fmin - lim.tensionLo;
+            data.margins.segment<6>(18) = lim.tensionHi - data.fmax;
+        }
+        data.minMargin = data.margins.minCoeff(&data.argMinMargin);
+        data.feasible = !data.singular && data.minMargin > 0;
+    }
+
+    void computeFeasibilityDerivatives(const HexapodModel &model, HexapodData &data)
+    {
+        const auto &a = model.base();
+        const auto &b = model.platform();
+        const Vec3 &g = model.loadPoint();
+        const Vec3 f3 = model.load().center.head<3>();
+        Mat6 T = Mat6::Identity();
+        T.block<3, 3>(3, 0) = skew(data.c);
+        const Mat6 &E3inv = model.loadShapeInverse();
+        const double einvFactor = model.contact() ? 2.0 : 1.0;
+        const Mat6 JinvEinv = data.Jinv * data.Einv;
+
+        for (int k = 0; k < 6; ++k)
+        {
+            // derivatives of d_i and c along pose coordinate k
+            Mat36 Dd;
+            Vec3 Dc;
+            if (k < 3)
+            {
+                Dd.setZero();
+                Dd.row(k).setOnes();
+                Dc = Vec3::Unit(k);
+            }
+            else
+            {
+                const Mat3 &DR = data.D_R[k - 3];
+                for (int i = 0; i < 6; ++i)
+                    Dd.col(i) = DR * b[i];
+                Dc = DR * g;
+            }
+            Mat6 DJ;
+            for (int i = 0; i < 6; ++i)
+            {
+                const Vec3 ui = data.u.col(i);
+                const Vec3 ddi = Dd.col(i);
+                data.Dq_l(i, k) = ui.dot(ddi);
+                const Vec3 Du = (ddi - ui * ui.dot(ddi)) / data.l[i];
+                DJ.block<3, 1>(0, i) = Du;
+                DJ.block<3, 1>(3, i) = a[i].cross(Du);
+            }
+            Vec6 Dw0 = Vec6::Zero();
+            Dw0.tail<3>() = Dc.cross(f3);
+            Mat6 DT = Mat6::Zero();
+            DT.block<3, 3>(3, 0) = skew(Dc);
+            const Mat6 TE = DT * E3inv * T.transpose();
+            const Mat6 DEinv = einvFactor * (TE + TE.transpose());
+
+            const Mat6 DJinv = -data.Jinv * DJ * data.Jinv;
+            data.Dq_f0.col(k) = data.Jinv * (Dw0 - DJ * data.f0);
+            const Mat6 JD = data.Jinv * DEinv;
+            for (int i = 0; i < 6; ++i)
+            {
+                const double DV = 2.0 * DJinv.row(i).dot(JinvEinv.row(i)) + JD.row(i).dot(data.Jinv.row(i));
+                data.Dq_v(i, k) = data.v[i] > 0 ? DV / (2.0 * data.v[i]) : 0.0;
+            }
+        }
+        data.Dq_margins.middleRows<6>(0) = data.Dq_l;
+        data.Dq_margins.middleRows<6>(6) = -data.Dq_l;
+        data.Dq_margins.middleRows<6>(12) = data.Dq_f0 - data.Dq_v;
+        data.Dq_margins.middleRows<6>(18) = -data.Dq_f0 - data.Dq_v;
+    }
+
+    const char *marginName(int k)
+    {
+        static const char *names[24] = {
+            "l1 - l_lo",    "l2 - l_lo",    "l3 - l_lo",    "l4 - l_lo",    "l5 - l_lo",    "l6 - l_lo",
+            "l_hi - l1",    "l_hi - l2",    "l_hi - l3",    "l_hi - l4",    "l_hi - l5",    "l_hi - l6",
+            "fmin1 - f_lo", "fmin2 - f_lo", "fmin3 - f_lo", "fmin4 - f_lo", "fmin5 - f_lo", "fmin6 - f_lo",
+            "f_hi - fmax1", "f_hi - fmax2", "f_hi - fmax3", "f_hi - fmax4", "f_hi - fmax5", "f_hi - fmax6"};
+        return (k >= 0 && k < 24) ? names[k] : "?";
+    }
+}  // namespace cablenav::model
