@@ -1,0 +1,59 @@
+# cablenav — `make demo` and `make test` each do all their own set-up on a fresh Debian 12 machine (as root):
+# Debian packages, a Python environment in .venv with the package installed, the C++ build.
+# Every step is idempotent and skipped when already done.
+
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+PIP := $(VENV)/bin/pip
+BUILD := build/cpp
+JOBS ?= $(shell nproc)
+
+APT_PACKAGES := libompl-dev libeigen3-dev libboost-serialization-dev libboost-filesystem-dev \
+                libboost-system-dev libboost-program-options-dev libgtest-dev cmake ninja-build g++ \
+                python3-dev python3-venv
+PY_PACKAGES := nanobind scikit-build-core numpy matplotlib pytest ompl==2.0.1
+
+.PHONY: demo test system venv cpp python test-cpp test-python bench clean
+
+# --- set-up -------------------------------------------------------------------------------------------------
+system:
+	@missing=$$(for p in $(APT_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "ok installed" || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "make: installing Debian packages:" $$missing; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
+	fi
+
+$(VENV)/.deps: | system
+	$(PYTHON) -m venv $(VENV)
+	$(PIP) install -q --upgrade pip
+	$(PIP) install -q $(PY_PACKAGES)
+	touch $@
+
+venv: $(VENV)/.deps
+
+cpp: system
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCABLENAV_BUILD_TESTS=ON
+	cmake --build $(BUILD) -j $(JOBS)
+
+python: venv
+	$(PIP) install -q --no-build-isolation .
+
+# --- the two commands of the README ---------------------------------------------------------------------------
+test: cpp python
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+	$(PY) -m pytest -q
+
+demo: python
+	@mkdir -p demo
+	printf 'x,y,z,phi,theta,sigma\n0,0,350,-2.3,1.6,0.593411945678\n0,0,350,1.7,1.7,0.593411945678\n' > demo/robot1_start_goal.csv
+	$(VENV)/bin/cablenav evaluate benchmarks/problems/robot1_qs_qg.cfg --poses demo/robot1_start_goal.csv --output demo/robot1_start_goal_evaluated.csv
+	$(VENV)/bin/cablenav slice benchmarks/problems/robot1_qs_qg.cfg --vary phi theta --output demo/robot1_slice.png
+	@echo "demo: wrote demo/robot1_start_goal_evaluated.csv and demo/robot1_slice.png"
+
+bench: python cpp
+	$(PY) benchmarks/bench_evaluate.py
+
+clean:
+	rm -rf build demo

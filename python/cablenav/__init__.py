@@ -1,0 +1,107 @@
+"""cablenav: wrench-feasible motion planning for cable-driven hexapods.
+
+The C++ core lives in the private extension ``cablenav._core``; this package re-exports it and adds the
+friendly front ends:
+
+- :func:`load_problem` reads a problem file (OMPL.app-style INI) into a :class:`Problem`;
+- :func:`evaluate` runs the closed-form wrench-feasibility test (navigation-manifold.md §3) on N poses, the
+  loop in C++, and returns an :class:`Evaluation` of numpy arrays;
+- :func:`margin_names` names the 24 margin columns.
+
+Bad input raises :class:`InputError` (a ``ValueError``) or its subclass :class:`ProblemFileError`, whose
+message names the file, the key and the expected form.
+"""
+
+from __future__ import annotations
+
+from typing import Union
+
+import numpy as np
+
+from . import _core
+from ._core import (
+    Evaluation,
+    HexapodModel,
+    InputError,
+    Problem,
+    ProblemFileError,
+    SphereTask,
+    load_problem,
+    margin_names,
+    parse_problem,
+    pose_coordinate_names,
+    problem_keys,
+    rotation,
+    wrap_angle,
+)
+from ._version import __version__
+
+__all__ = [
+    "Evaluation",
+    "HexapodModel",
+    "InputError",
+    "Problem",
+    "ProblemFileError",
+    "SphereTask",
+    "__version__",
+    "evaluate",
+    "load_problem",
+    "margin_names",
+    "parse_problem",
+    "pose_coordinate_names",
+    "problem_keys",
+    "rotation",
+    "wrap_angle",
+]
+
+# tracebacks and reprs say cablenav.InputError, not cablenav._core.InputError
+for _cls in (Evaluation, HexapodModel, InputError, Problem, ProblemFileError, SphereTask):
+    try:
+        _cls.__module__ = "cablenav"
+    except (AttributeError, TypeError):  # pragma: no cover - immutable type on some Python versions
+        pass
+del _cls
+
+
+def evaluate(problem: Union[Problem, HexapodModel], poses) -> Evaluation:
+    """Evaluate the wrench feasibility of N poses.
+
+    Parameters
+    ----------
+    problem:
+        a :class:`Problem` (its robot and load are used) or a :class:`HexapodModel`.
+    poses:
+        array-like of shape (N, 6), rows (x, y, z, phi, theta, sigma) in the problem's length unit and rad;
+        a single pose of shape (6,) is evaluated as N = 1.
+
+    Returns
+    -------
+    Evaluation
+        read-only numpy arrays ``lengths`` (N, 6), ``f0``, ``fmin``, ``fmax`` (N, 6), ``margins`` (N, 24),
+        ``min_margin`` (N,), ``feasible`` (N,) bool and ``det_j`` (N,).
+
+    Raises
+    ------
+    InputError
+        (a ValueError) if the poses are not numbers of shape (N, 6) or (6,), or are not finite.
+    """
+    if isinstance(problem, Problem):
+        model = problem.model
+    elif isinstance(problem, HexapodModel):
+        model = problem
+    else:
+        raise TypeError(f"evaluate: expected a cablenav.Problem or cablenav.HexapodModel, got {type(problem).__name__}")
+    try:
+        q = np.asarray(poses, dtype=np.float64)
+    except (TypeError, ValueError) as e:
+        raise InputError(f"poses: expected an array of numbers of shape (N, 6) or (6,) ({e})") from None
+    if q.ndim == 1 and q.shape[0] == 6:
+        q = q.reshape(1, 6)
+    if q.ndim != 2 or q.shape[1] != 6:
+        raise InputError(
+            f"poses: expected an array of shape (N, 6) or (6,) (x, y, z, phi, theta, sigma), got shape {q.shape}"
+        )
+    if not np.isfinite(q).all():
+        row = int(np.flatnonzero(~np.isfinite(q).all(axis=1))[0])
+        raise InputError(f"poses: expected finite numbers, got {q[row].tolist()} in row {row}")
+    return _core.evaluate_poses(model, np.ascontiguousarray(q))

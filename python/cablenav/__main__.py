@@ -1,0 +1,7 @@
+"""python -m cablenav: the cablenav command line."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())

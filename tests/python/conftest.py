@@ -1,0 +1,126 @@
+"""Shared fixtures: the paper's problem files, temporary problem files, and a CLI runner.
+
+The tests run against the installed package (``pip install --no-build-isolation .``): the source tree's
+python/cablenav has no compiled _core.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Dict, List, Optional
+
+import numpy as np
+import pytest
+
+import cablenav
+
+ROOT = Path(__file__).resolve().parents[2]
+PROBLEMS = ROOT / "benchmarks" / "problems"
+ROBOT1 = PROBLEMS / "robot1_qs_qg.cfg"
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    """A seeded generator: every random test is deterministic."""
+    return np.random.default_rng(20240611)
+
+
+@pytest.fixture(scope="session")
+def problems_dir() -> Path:
+    return PROBLEMS
+
+
+@pytest.fixture(scope="session")
+def robot1() -> cablenav.Problem:
+    return cablenav.load_problem(ROBOT1)
+
+
+def edit_problem_text(text: str, set_keys: Optional[Dict[str, str]] = None, drop: List[str] = ()) -> str:
+    """Replace the values of [problem] keys (or add them), drop keys; comments kept elsewhere."""
+    set_keys = dict(set_keys or {})
+    out = []
+    for line in text.splitlines():
+        m = re.match(r"\s*([A-Za-z0-9_.]+)\s*=", line)
+        key = m.group(1) if m else None
+        if key in drop:
+            continue
+        if key in set_keys:
+            out.append(f"{key} = {set_keys.pop(key)}")
+            continue
+        out.append(line)
+    out.extend(f"{k} = {v}" for k, v in set_keys.items())
+    return "\n".join(out) + "\n"
+
+
+@pytest.fixture
+def write_problem(tmp_path) -> Callable[..., Path]:
+    """write_problem(name, set_keys={...}, drop=[...], base=ROBOT1) -> path of an edited copy of a problem."""
+
+    def write(name: str = "edited.cfg", set_keys=None, drop=(), base: Path = ROBOT1) -> Path:
+        path = tmp_path / name
+        path.write_text(edit_problem_text(base.read_text(), set_keys, list(drop)))
+        return path
+
+    return write
+
+
+@dataclass
+class CliResult:
+    returncode: int
+    stdout: str
+    stderr: str
+
+    @property
+    def stderr_lines(self) -> List[str]:
+        return self.stderr.splitlines()
+
+
+@pytest.fixture(scope="session", autouse=True)
+def matplotlib_config(tmp_path_factory):
+    """A private matplotlib config/cache dir for the session (also for the CLI subprocesses), its font cache
+    built once up front: otherwise a fresh machine's first plot logs "building the font cache" on stderr,
+    and one without a writable home warns on every start."""
+    path = tmp_path_factory.mktemp("mplconfig")
+    old = os.environ.get("MPLCONFIGDIR")
+    os.environ["MPLCONFIGDIR"] = str(path)
+    subprocess.run([sys.executable, "-c", "import matplotlib.font_manager"], check=True, capture_output=True)
+    yield path
+    if old is None:
+        del os.environ["MPLCONFIGDIR"]
+    else:
+        os.environ["MPLCONFIGDIR"] = old
+
+
+@pytest.fixture(scope="session")
+def cablenav_cli() -> Callable[..., CliResult]:
+    """Run ``python -m cablenav ARGS`` in a subprocess (the installed package)."""
+
+    def run(*args, cwd: Optional[Path] = None, timeout: float = 60) -> CliResult:
+        p = subprocess.run(
+            [sys.executable, "-m", "cablenav", *map(str, args)],
+            capture_output=True,
+            text=True,
+            cwd=cwd,
+            timeout=timeout,
+        )
+        return CliResult(p.returncode, p.stdout, p.stderr)
+
+    return run
+
+
+def assert_one_line_error(r: CliResult, *fragments: str) -> str:
+    """Exit 2, exactly one non-empty stderr line 'cablenav: error: ...' containing every fragment."""
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    assert "Traceback" not in r.stderr
+    lines = r.stderr_lines
+    assert len(lines) == 1 and lines[0].strip(), r.stderr
+    line = lines[0]
+    assert line.startswith("cablenav: error: "), line
+    for f in fragments:
+        assert f in line, (f, line)
+    return line
