@@ -34,14 +34,34 @@ target_include_directories(cablenav_model PUBLIC
 target_link_libraries(cablenav_model PUBLIC Eigen3::Eigen)
 add_library(cablenav::model ALIAS cablenav_model)
 
+# manifold: the navigation constraints (OMPL base), motion constraints, pose-space motion checks
+add_library(cablenav_manifold
+  src/manifold/MotionConstraints.cpp
+  src/manifold/NavigationConstraint.cpp
+  src/manifold/FullNavigationConstraint.cpp
+  src/manifold/Factory.cpp
+  src/manifold/PoseMotion.cpp)
+target_link_libraries(cablenav_manifold PUBLIC cablenav_model cablenav::ompl)
+add_library(cablenav::manifold ALIAS cablenav_manifold)
+
+# planning: the continuation planner (A*, GBF) on OMPL's atlas, its polytopes
+add_library(cablenav_planning
+  src/planning/Polytope.cpp
+  src/planning/ContinuationPlanner.cpp)
+target_link_libraries(cablenav_planning PUBLIC cablenav_manifold)
+add_library(cablenav::planning ALIAS cablenav_planning)
+
 # problem: problem files, and (from the manifold issue on) setups and verification
 add_library(cablenav_problem
   src/problem/ProblemFile.cpp
-  src/problem/Evaluate.cpp)
-target_link_libraries(cablenav_problem PUBLIC cablenav_model PRIVATE Boost::program_options)
+  src/problem/Evaluate.cpp
+  src/problem/SetupFactory.cpp
+  src/problem/PathVerifier.cpp
+  src/problem/Planning.cpp)
+target_link_libraries(cablenav_problem PUBLIC cablenav_planning PRIVATE Boost::program_options)
 add_library(cablenav::problem ALIAS cablenav_problem)
 
-set(CABLENAV_LIBRARIES cablenav_model cablenav_problem)
+set(CABLENAV_LIBRARIES cablenav_model cablenav_manifold cablenav_planning cablenav_problem)
 
 if(CABLENAV_BUILD_TESTS)
   enable_testing()
@@ -56,7 +76,7 @@ endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS ${CABLENAV_LIBRARIES} EXPORT cablenavTargets
+install(TARGETS ${CABLENAV_LIBRARIES} cablenav_ompl EXPORT cablenavTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/cablenav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT cablenavTargets NAMESPACE cablenav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cablenav)

@@ -50,7 +50,7 @@ namespace cablenav::problem
         Pose q;
         q.head<3>() = center + radius * Vec3(std::cos(a2) * std::cos(a1), std::cos(a2) * std::sin(a1), -std::sin(a2));
         q[3] = model::wrapAngle(a1 - M_PI);  // Eq. 17
-        q[4] = M_PI / 2 - a2;
+        q[4] = std::clamp(M_PI / 2 - a2, 0.0, M_PI);  // rounding of a2 = ±pi/2 given in decimals
         q[5] = torsionFree ? sigma : 0.0;
         return q;
     }
@@ -223,6 +223,10 @@ namespace cablenav::problem
                 Pose q;
                 for (int j = 0; j < 6; ++j)
                     q[j] = v[j];
+                if (q[4] < 0 && q[4] > -1e-9)
+                    q[4] = 0;  // rounding of a decimal 0
+                if (q[4] > M_PI && q[4] < M_PI + 1e-9)
+                    q[4] = M_PI;
                 if (q[4] < 0 || q[4] > M_PI)
                     throw ProblemFileError(file_, k, "expected theta (5th number) in [0, pi], got " +
                                                          std::to_string(q[4]));

@@ -1,0 +1,101 @@
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "cablenav/manifold/MotionConstraints.h"
+#include "cablenav/model/Feasibility.h"
+
+namespace cablenav::manifold
+{
+    namespace magic
+    {
+        /// largest step of the segment check, in ambient units (rad, or position / position scale): an
+        /// infeasible band along a det J = 0 curve is a few hundredths of a radian wide.
+        constexpr double motionResolution = 0.005;
+        /// smallest step, as a fraction of the resolution (bounds the work near a tangency)
+        constexpr double motionMinStepFraction = 0.01;
+        /// adaptive step: a margin decreasing at rate μ' may use at most this fraction of μ / |μ'|
+        constexpr double motionSafetyFactor = 0.5;
+    }  // namespace magic
+
+    /// \brief Result of checking a motion with the closed-form margins.
+    struct SegmentCheck
+    {
+        bool valid = true;            ///< every sample feasible (all margins above the required ones)
+        double minMargin = 0;         ///< smallest raw margin over the samples (mixed units: length or N)
+        int minMarginIndex = 0;       ///< which margin (0..23, model::marginName)
+        double minMarginAt = 0;       ///< segment parameter t ∈ [0, 1] of the smallest margin
+        Pose minMarginPose = Pose::Zero();
+        double minTensionMargin = 0;  ///< smallest tension margin (N)
+        double firstViolationAt = -1; ///< t of the first infeasible sample, -1 if none
+        Pose firstViolationPose = Pose::Zero();
+        int firstViolationIndex = -1; ///< the margin that failed first (-1: singular J)
+        std::size_t samples = 0;      ///< closed-form evaluations
+        std::size_t violations = 0;   ///< samples that were infeasible (the check stops at the first one unless
+                                      ///< asked to scan the whole segment)
+
+        /// \brief Combine with the check of the next segment of a path.
+        void append(const SegmentCheck &next);
+    };
+
+    /// \brief Checks motions as the robot executes them: the straight segment between two states in motion
+    /// coordinates y (for a slice or a free motion: the pose segment with unwrapped angles; for the sphere
+    /// task: the λ segment), or between two poses (angles wrapped to the shorter way). Samples are placed
+    /// adaptively: the step is the smaller of the resolution and safetyFactor · μ / |μ'| over the decreasing
+    /// normalised margins μ (margin / range) and their analytic derivative μ' along the segment — a first-order
+    /// conservative advancement, never less than minStepFraction · resolution. Near a singularity the margins
+    /// fall steeply, so the steps shrink before the band instead of jumping it.
+    class PoseMotionChecker
+    {
+    public:
+        PoseMotionChecker(std::shared_ptr<const model::HexapodModel> model, MotionMap motion,
+                          double resolution = magic::motionResolution);
+
+        const MotionMap &motion() const
+        {
+            return motion_;
+        }
+        double resolution() const
+        {
+            return resolution_;
+        }
+        void setResolution(double r);
+
+        /// \brief Margins a sample must exceed to count as valid (default 0: wrench feasibility). Planning
+        /// contexts set the clearances here, so that motions stay in 𝒞_κ = {all margins ≥ clearance} like the
+        /// states do; the verifier keeps 0 and reports the smallest margin.
+        void setRequiredMargins(const Margins &required);
+        const Margins &requiredMargins() const
+        {
+            return required_;
+        }
+
+        /// \brief Check the straight segment y0 → y1 in motion coordinates (periodic ones the short way round). \p scanAll: do not stop at the first
+        /// violation (counts every infeasible sample).
+        SegmentCheck checkMotion(const Eigen::Ref<const Eigen::VectorXd> &y0, const Eigen::Ref<const Eigen::VectorXd> &y1,
+                                 bool scanAll = false) const;
+
+        /// \brief Check the straight pose segment q0 → q1 (φ, σ the shorter way round).
+        SegmentCheck checkPoses(const Pose &q0, const Pose &q1, bool scanAll = false) const;
+
+        /// \brief Pose segment difference q1 − q0 with φ and σ wrapped to [-π, π).
+        static Pose poseDifference(const Pose &q0, const Pose &q1);
+
+        /// \brief Length of a pose step in ambient units (max over coordinates; positions / motion().positionScale()).
+        double poseStepLength(const Pose &dq) const;
+
+    private:
+        template <class Segment>
+        SegmentCheck run(const Segment &segment, double length, bool scanAll) const;
+
+        std::shared_ptr<const model::HexapodModel> model_;
+        MotionMap motion_;
+        double resolution_;
+        Margins inverseRange_;
+        Margins required_ = Margins::Zero();
+    };
+}  // namespace cablenav::manifold

@@ -1,0 +1,196 @@
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ompl/base/Planner.h>
+#include <ompl/base/spaces/constraint/AtlasStateSpace.h>
+#include <ompl/datastructures/NearestNeighborsGNAT.h>
+
+#include "cablenav/planning/Polytope.h"
+
+namespace cablenav::planning
+{
+    namespace magic
+    {
+        /// chart radius r (ambient units) of a new chart
+        constexpr double radius = 0.1;
+        /// largest distance between the manifold and a chart's tangent plane at a new chart centre
+        constexpr double epsilon = 0.02;
+        /// largest angle (rad) between the tangent spaces of a chart and its child
+        constexpr double alpha = 0.4;
+        /// a chart's box is [-boxFactor r, boxFactor r]^k, enclosing its ball
+        constexpr double boxFactor = 1.1;
+        /// radius reduction when a child fails the ε / α test
+        constexpr double shrinkFactor = 0.8;
+        /// a chart is not shrunk below this fraction of the radius: the direction is given up
+        constexpr double minRadiusFraction = 0.02;
+        /// GBF: key multiplier of a chart popped again without a better child (paper §4.3)
+        constexpr double beta = 1.1;
+        /// largest number of charts of one solve (a TIMEOUT, never INFEASIBLE, when reached)
+        constexpr unsigned int maxCharts = 200000;
+    }  // namespace magic
+
+    /// \brief The paper's planner (§4): Henderson's multiple-hypersphere continuation grows an atlas of the
+    /// constraint manifold systematically from the start chart, guided by A* or Greedy Best-First, until the
+    /// goal lies in a chart — or the start's component is covered with every chart closed, which proves that no
+    /// path exists at resolution r (reported by provedInfeasible(); solve() returns ABORT, OMPL 1.5.2 having no INFEASIBLE status). Runs on an ompl::base::AtlasStateSpace:
+    /// charts are created with the space's own newChart(), so the atlas is the one OMPL's samplers use; the
+    /// planner keeps, per chart, its radius and a polytope with explicit vertices (Polytope).
+    ///
+    /// Graph edges join neighbouring charts only if si->checkMotion() accepts the motion between their centres
+    /// (cablenav installs the pose-space motion validator there); children that fail it, or whose centre is
+    /// invalid (si->isValid: off M⁺, out of bounds, infeasible), become frontier charts: they bound their
+    /// neighbours' polytopes and are never expanded.
+    ///
+    /// Periodic ambient coordinates (setPeriodicCoordinates) are compared modulo 2π everywhere a difference of
+    /// states is taken; chart centres are stored with those coordinates wrapped to [-π, π).
+    class ContinuationPlanner : public ompl::base::Planner
+    {
+    public:
+        enum class Strategy
+        {
+            AStar,
+            GreedyBestFirst
+        };
+
+        /// \brief Cost of a step between two ambient points (default: Euclidean distance with wrapping).
+        using CostFunction = std::function<double(const Eigen::VectorXd &, const Eigen::VectorXd &)>;
+
+        explicit ContinuationPlanner(const ompl::base::SpaceInformationPtr &si);
+        ~ContinuationPlanner() override;
+
+        ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition &ptc) override;
+        /// \brief Forget the query, keep the atlas and its graph.
+        void clearQuery() override;
+        /// \brief Drop the atlas (the charts this planner made) too.
+        void clear() override;
+        void setup() override;
+        void getPlannerData(ompl::base::PlannerData &data) const override;
+
+        void setStrategy(Strategy s);
+        Strategy getStrategy() const
+        {
+            return strategy_;
+        }
+        void setStrategyName(const std::string &name);   ///< "astar" | "gbf"
+        std::string getStrategyName() const;
+        void setRadius(double r);
+        double getRadius() const
+        {
+            return radius_;
+        }
+        void setEpsilon(double e);
+        double getEpsilon() const
+        {
+            return epsilon_;
+        }
+        void setAlpha(double a);
+        double getAlpha() const
+        {
+            return alpha_;
+        }
+        void setBeta(double b);
+        double getBeta() const
+        {
+            return beta_;
+        }
+        void setMaxCharts(unsigned int n);
+        unsigned int getMaxCharts() const
+        {
+            return maxCharts_;
+        }
+        void setSmoothing(bool s)
+        {
+            smoothing_ = s;
+        }
+        bool getSmoothing() const
+        {
+            return smoothing_;
+        }
+        void setPeriodicCoordinates(std::vector<int> coords)
+        {
+            periodic_ = std::move(coords);
+        }
+        void setCostFunction(CostFunction c)
+        {
+            cost_ = std::move(c);
+        }
+
+        /// \brief Why the last solve ended ("goal reached", "no path at resolution r = ..., N charts", ...).
+        const std::string &lastMessage() const
+        {
+            return message_;
+        }
+
+        /// \brief true when the last solve covered the start's component with every chart closed and no goal:
+        /// no path exists at resolution r. OMPL 1.5.2 has no PlannerStatus::INFEASIBLE (it came with OMPL 1.6), so
+        /// solve() then returns ABORT; cablenav reports the status as "Infeasible", OMPL 1.6's name.
+        bool provedInfeasible() const
+        {
+            return infeasible_;
+        }
+
+        /// \brief Atlas inspection (for output and tests).
+        struct ChartInfo
+        {
+            Eigen::VectorXd centre;  ///< ambient, periodic coordinates wrapped
+            double radius = 0;
+            bool frontier = false;   ///< never expanded (invalid centre, or its motion from the parent failed)
+            bool open = false;       ///< some polytope vertex outside the ball and not used up
+            std::vector<int> edges;  ///< graph neighbours
+        };
+        std::size_t chartCount() const
+        {
+            return charts_.size();
+        }
+        ChartInfo chartInfo(std::size_t i) const;
+        /// \brief Vertices of chart i's polytope mapped to the ambient space (x_i + Φ_i v), for pictures.
+        std::vector<Eigen::VectorXd> chartPolygon(std::size_t i) const;
+        /// \brief Index of a chart whose ball (in tangent coordinates) holds x and from whose centre the motion
+        /// to x is valid; -1 if none.
+        int findChart(const Eigen::VectorXd &x) const;
+        /// \brief Ambient difference b − a with periodic coordinates wrapped.
+        Eigen::VectorXd difference(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
+
+    private:
+        struct Chart;
+        struct Search;
+
+        int addChart(const Eigen::VectorXd &x, int parent, bool frontier);
+        void clipWithNeighbours(int j);
+        bool expandOne(int i, int &child);
+        bool isOpen(int i) const;
+        bool motionValid(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
+        bool stateValid(const Eigen::VectorXd &x) const;
+        bool tangentBasis(const Eigen::VectorXd &x, Eigen::MatrixXd &basis) const;
+        double cost(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
+        void wrap(Eigen::VectorXd &x) const;
+        int connectQueryState(const Eigen::VectorXd &x, const ompl::base::PlannerTerminationCondition &ptc);
+        std::vector<int> shortestPath(int from, int to) const;
+        std::vector<Eigen::VectorXd> smooth(const std::vector<Eigen::VectorXd> &path) const;
+        void freeDataStates() const;
+
+        ompl::base::AtlasStateSpace *atlas_ = nullptr;
+        Strategy strategy_ = Strategy::AStar;
+        double radius_ = magic::radius;
+        double epsilon_ = magic::epsilon;
+        double alpha_ = magic::alpha;
+        double beta_ = magic::beta;
+        unsigned int maxCharts_ = magic::maxCharts;
+        bool smoothing_ = true;
+        std::vector<int> periodic_;
+        CostFunction cost_;
+        std::string message_;
+        bool infeasible_ = false;
+
+        std::vector<std::unique_ptr<Chart>> charts_;
+        ompl::NearestNeighborsGNAT<int> nn_;
+        unsigned int k_ = 0, n_ = 0;
+        double maxRadius_ = 0;
+        mutable std::vector<ompl::base::State *> dataStates_;
+    };
+}  // namespace cablenav::planning

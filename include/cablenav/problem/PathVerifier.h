@@ -1,0 +1,41 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "cablenav/manifold/PoseMotion.h"
+#include "cablenav/problem/ProblemFile.h"
+
+namespace cablenav::problem
+{
+    /// \brief Result of verifying a path of poses: every straight pose segment between consecutive poses (φ, σ
+    /// the shorter way round) checked with the closed-form margins (manifold::PoseMotionChecker).
+    struct PathVerification
+    {
+        bool feasible = false;          ///< every sample of every segment wrench-feasible
+        manifold::SegmentCheck check;   ///< min margin (where), first violation (where), samples, violations
+        std::size_t poses = 0;
+        std::size_t firstViolationSegment = 0;  ///< segment index of the first violation (if any)
+        double length = 0;              ///< path length in the problem's cost metric
+        double motionResidual = 0;      ///< largest distance of a pose from the motion constraint
+
+        /// \brief One-line description of the first violation ("" if none).
+        std::string describeViolation() const;
+    };
+
+    /// \brief Verify a path; \p scanAll counts every infeasible sample instead of stopping at the first.
+    PathVerification verifyPath(const Problem &problem, const std::vector<Pose> &poses,
+                                double resolution = manifold::magic::motionResolution, bool scanAll = true);
+
+    /// \brief Cost of a pose path in the problem's metric (so3: rad, euclidean: pose units, great-circle: length).
+    double pathLength(const Problem &problem, const std::vector<Pose> &poses);
+    /// \brief Cost of one step.
+    double stepCost(CostType cost, const Vec3 &sphereCenter, double sphereRadius, const Pose &a, const Pose &b,
+                    double positionScale);
+
+    /// \brief Read a path file: header x,y,z,phi,theta,sigma (extra columns ignored), one pose per line.
+    /// Throws InputError naming the file, the line and what was expected.
+    std::vector<Pose> readPathCsv(const std::string &file);
+    /// \brief Write poses with the header x,y,z,phi,theta,sigma (full precision), angles wrapped.
+    void writePathCsv(const std::string &file, const std::vector<Pose> &poses);
+}  // namespace cablenav::problem

@@ -1,0 +1,187 @@
+#include "cablenav/manifold/MotionConstraints.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cablenav/Errors.h"
+#include "cablenav/model/Pose.h"
+
+namespace cablenav::manifold
+{
+    MotionMap MotionMap::free(double positionScale)
+    {
+        return slice(Pose::Zero(), {}, positionScale);
+    }
+
+    MotionMap MotionMap::slice(const Pose &base, const std::array<bool, 6> &fixed, double positionScale)
+    {
+        if (!(positionScale > 0))
+            throw InputError("position scale: expected a positive number");
+        MotionMap m;
+        m.base_ = base;
+        m.positionScale_ = positionScale;
+        bool anyFixed = false;
+        for (int j = 0; j < 6; ++j)
+        {
+            if (fixed[j])
+            {
+                anyFixed = true;
+                continue;
+            }
+            if (model::isPeriodicCoordinate(j))
+                m.periodic_.push_back(static_cast<int>(m.free_.size()));
+            m.names_.push_back(j < 3 ? model::poseCoordinateNames()[j] + "/L" : model::poseCoordinateNames()[j]);
+            m.free_.push_back(j);
+        }
+        if (m.free_.empty())
+            throw InputError("slice: every pose coordinate is fixed, nothing can move");
+        m.kind_ = anyFixed ? Kind::Slice : Kind::Free;
+        m.dim_ = static_cast<unsigned int>(m.free_.size());
+        return m;
+    }
+
+    MotionMap MotionMap::sphere(const Vec3 &center, double radius, bool torsionFree)
+    {
+        if (!(radius > 0))
+            throw InputError("sphere.radius: expected a positive radius");
+        MotionMap m;
+        m.kind_ = Kind::Sphere;
+        m.center_ = center;
+        m.radius_ = radius;
+        m.positionScale_ = radius;
+        m.dim_ = torsionFree ? 3 : 2;
+        m.names_ = {"alpha1", "alpha2"};
+        m.periodic_ = {0};
+        if (torsionFree)
+        {
+            m.names_.push_back("sigma");
+            m.periodic_.push_back(2);
+        }
+        return m;
+    }
+
+    Pose MotionMap::pose(const Eigen::Ref<const Eigen::VectorXd> &y) const
+    {
+        Pose q;
+        if (kind_ == Kind::Sphere)
+        {
+            const double a1 = y[0], a2 = y[1];
+            q.head<3>() = center_ + radius_ * Vec3(std::cos(a2) * std::cos(a1), std::cos(a2) * std::sin(a1), -std::sin(a2));
+            q[3] = a1 - M_PI;  // Eq. 17
+            q[4] = M_PI / 2 - a2;
+            q[5] = dim_ == 3 ? y[2] : 0.0;
+            return q;
+        }
+        q = base_;
+        for (unsigned int k = 0; k < dim_; ++k)
+        {
+            const int j = free_[k];
+            q[j] = j < 3 ? positionScale_ * y[k] : y[k];
+        }
+        return q;
+    }
+
+    void MotionMap::jacobian(const Eigen::Ref<const Eigen::VectorXd> &y,
+                             Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> D) const
+    {
+        D.setZero();
+        if (kind_ == Kind::Sphere)
+        {
+            const double a1 = y[0], a2 = y[1];
+            const double c1 = std::cos(a1), s1 = std::sin(a1), c2 = std::cos(a2), s2 = std::sin(a2);
+            D.block<3, 1>(0, 0) = radius_ * Vec3(-c2 * s1, c2 * c1, 0);
+            D.block<3, 1>(0, 1) = radius_ * Vec3(-s2 * c1, -s2 * s1, -c2);
+            D(3, 0) = 1;
+            D(4, 1) = -1;
+            if (dim_ == 3)
+                D(5, 2) = 1;
+            return;
+        }
+        for (unsigned int k = 0; k < dim_; ++k)
+        {
+            const int j = free_[k];
+            D(j, k) = j < 3 ? positionScale_ : 1.0;
+        }
+    }
+
+    Eigen::VectorXd MotionMap::coordinates(const Pose &q) const
+    {
+        Eigen::VectorXd y(dim_);
+        if (kind_ == Kind::Sphere)
+        {
+            y[0] = model::wrapAngle(q[3] + M_PI);
+            // theta in [0, pi] <=> alpha2 in [-pi/2, pi/2]; clamp rounding at the poles
+            y[1] = std::clamp(M_PI / 2 - q[4], -M_PI / 2, M_PI / 2);
+            if (dim_ == 3)
+                y[2] = q[5];
+            return y;
+        }
+        for (unsigned int k = 0; k < dim_; ++k)
+        {
+            const int j = free_[k];
+            y[k] = j < 3 ? q[j] / positionScale_ : (j == 4 ? std::clamp(q[j], 0.0, M_PI) : q[j]);
+        }
+        return y;
+    }
+
+    Eigen::VectorXd MotionMap::difference(const Eigen::Ref<const Eigen::VectorXd> &y0,
+                                          const Eigen::Ref<const Eigen::VectorXd> &y1) const
+    {
+        Eigen::VectorXd d = y1.head(dim_) - y0.head(dim_);
+        for (int j : periodic_)
+            d[j] = model::wrapAngle(d[j]);
+        return d;
+    }
+
+    double MotionMap::residual(const Pose &q) const
+    {
+        const Pose on = pose(coordinates(q));
+        double r = (on.head<3>() - q.head<3>()).norm() / positionScale_;
+        const Mat3 Ra = model::rotation(model::Orientation::TiltTorsion, q[3], q[4], q[5]);
+        const Mat3 Rb = model::rotation(model::Orientation::TiltTorsion, on[3], on[4], on[5]);
+        if (kind_ == Kind::Sphere)
+            r += model::rotationDistance(Ra, Rb);
+        else
+            for (int j = 3; j < 6; ++j)
+                r += std::abs(model::wrapAngle(on[j] - q[j]));
+        return r;
+    }
+
+    void MotionMap::bounds(double positionBound, Eigen::VectorXd &lo, Eigen::VectorXd &hi) const
+    {
+        lo.resize(dim_);
+        hi.resize(dim_);
+        if (kind_ == Kind::Sphere)
+        {
+            lo[0] = -3 * M_PI;
+            hi[0] = 3 * M_PI;
+            lo[1] = -M_PI / 2;
+            hi[1] = M_PI / 2;
+            if (dim_ == 3)
+            {
+                lo[2] = -3 * M_PI;
+                hi[2] = 3 * M_PI;
+            }
+            return;
+        }
+        for (unsigned int k = 0; k < dim_; ++k)
+        {
+            const int j = free_[k];
+            if (j < 3)
+            {
+                lo[k] = -positionBound / positionScale_;
+                hi[k] = positionBound / positionScale_;
+            }
+            else if (j == 4)
+            {
+                lo[k] = 0;
+                hi[k] = M_PI;
+            }
+            else
+            {
+                lo[k] = -3 * M_PI;
+                hi[k] = 3 * M_PI;
+            }
+        }
+    }
+}  // namespace cablenav::manifold

@@ -1,0 +1,157 @@
+#include "cablenav/problem/PathVerifier.h"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "cablenav/Errors.h"
+#include "cablenav/model/Pose.h"
+#include "cablenav/problem/SetupFactory.h"
+
+namespace cablenav::problem
+{
+    std::string PathVerification::describeViolation() const
+    {
+        if (check.valid)
+            return "";
+        std::ostringstream s;
+        s << "segment " << firstViolationSegment << " (t = " << check.firstViolationAt << ") at pose ("
+          << check.firstViolationPose.transpose() << "): "
+          << (check.firstViolationIndex < 0 ? "singular screw Jacobian" : model::marginName(check.firstViolationIndex))
+          << " <= 0";
+        return s.str();
+    }
+
+    double stepCost(CostType cost, const Vec3 &c, double r, const Pose &a, const Pose &b, double positionScale)
+    {
+        switch (cost)
+        {
+            case CostType::SO3:
+            {
+                const auto o = model::Orientation::TiltTorsion;
+                return model::rotationDistance(model::rotation(o, a[3], a[4], a[5]), model::rotation(o, b[3], b[4], b[5]));
+            }
+            case CostType::Euclidean:
+            {
+                Pose d = manifold::PoseMotionChecker::poseDifference(a, b);
+                d.head<3>() /= positionScale;
+                return d.norm();
+            }
+            case CostType::GreatCircle:
+            {
+                const Vec3 na = a.head<3>() - c, nb = b.head<3>() - c;
+                return r * std::atan2(na.cross(nb).norm(), na.dot(nb));
+            }
+        }
+        return 0;
+    }
+
+    double pathLength(const Problem &problem, const std::vector<Pose> &poses)
+    {
+        double len = 0;
+        const double scale = defaultPositionScale(problem);
+        for (std::size_t k = 1; k < poses.size(); ++k)
+            len += stepCost(problem.cost, problem.sphere.center, problem.sphere.radius, poses[k - 1], poses[k], scale);
+        return len;
+    }
+
+    PathVerification verifyPath(const Problem &problem, const std::vector<Pose> &poses, double resolution, bool scanAll)
+    {
+        PathVerification v;
+        v.poses = poses.size();
+        if (poses.empty())
+            return v;
+        const manifold::MotionMap motion = makeMotionMap(problem, defaultPositionScale(problem));
+        manifold::PoseMotionChecker checker(problem.model, motion, resolution);
+        for (const Pose &q : poses)
+            v.motionResidual = std::max(v.motionResidual, motion.residual(q));
+        if (poses.size() == 1)
+            v.check = checker.checkPoses(poses[0], poses[0], scanAll);
+        for (std::size_t k = 1; k < poses.size(); ++k)
+        {
+            const bool wasValid = v.check.valid;
+            v.check.append(checker.checkPoses(poses[k - 1], poses[k], scanAll));
+            if (wasValid && !v.check.valid)
+                v.firstViolationSegment = k - 1;
+            if (!v.check.valid && !scanAll)
+                break;
+        }
+        v.feasible = v.check.valid;
+        v.length = pathLength(problem, poses);
+        return v;
+    }
+
+    std::vector<Pose> readPathCsv(const std::string &file)
+    {
+        std::ifstream in(file);
+        if (!in)
+            throw InputError(file + ": cannot open the path file (expected a CSV with header x,y,z,phi,theta,sigma)");
+        std::string line;
+        int lineNo = 0;
+        std::vector<int> column(6, -1);
+        std::size_t ncols = 0;
+        std::vector<Pose> poses;
+        while (std::getline(in, line))
+        {
+            ++lineNo;
+            if (!line.empty() && line.back() == '\r')
+                line.pop_back();
+            if (line.find_first_not_of(" \t") == std::string::npos)
+                continue;
+            std::vector<std::string> cells;
+            std::stringstream ss(line);
+            std::string cell;
+            while (std::getline(ss, cell, ','))
+            {
+                const auto b = cell.find_first_not_of(" \t"), e = cell.find_last_not_of(" \t");
+                cells.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
+            }
+            if (column[0] < 0)
+            {
+                ncols = cells.size();
+                for (std::size_t c = 0; c < cells.size(); ++c)
+                {
+                    const int j = model::poseCoordinateIndex(cells[c]);
+                    if (j >= 0)
+                        column[j] = static_cast<int>(c);
+                }
+                for (int j = 0; j < 6; ++j)
+                    if (column[j] < 0)
+                        throw InputError(file + ": line " + std::to_string(lineNo) +
+                                         ": expected a header with the columns x,y,z,phi,theta,sigma, got \"" + line + "\"");
+                continue;
+            }
+            if (cells.size() != ncols)
+                throw InputError(file + ": line " + std::to_string(lineNo) + ": expected " + std::to_string(ncols) +
+                                 " comma-separated values, got " + std::to_string(cells.size()));
+            Pose q;
+            for (int j = 0; j < 6; ++j)
+            {
+                const std::string &c = cells[column[j]];
+                char *end = nullptr;
+                q[j] = std::strtod(c.c_str(), &end);
+                if (c.empty() || *end != '\0' || !std::isfinite(q[j]))
+                    throw InputError(file + ": line " + std::to_string(lineNo) + ": column " +
+                                     model::poseCoordinateNames()[j] + ": expected a finite number, got \"" + c + "\"");
+            }
+            poses.push_back(q);
+        }
+        if (column[0] < 0)
+            throw InputError(file + ": empty file (expected a CSV with header x,y,z,phi,theta,sigma)");
+        if (poses.empty())
+            throw InputError(file + ": no poses after the header");
+        return poses;
+    }
+
+    void writePathCsv(const std::string &file, const std::vector<Pose> &poses)
+    {
+        std::ofstream out(file);
+        if (!out)
+            throw InputError(file + ": cannot write the path file");
+        out << "x,y,z,phi,theta,sigma\n" << std::setprecision(17);
+        for (const Pose &q : poses)
+            out << q[0] << ',' << q[1] << ',' << q[2] << ',' << model::wrapAngle(q[3]) << ',' << q[4] << ','
+                << model::wrapAngle(q[5]) << '\n';
+    }
+}  // namespace cablenav::problem
