@@ -127,7 +127,9 @@ namespace cablenav::planning
 
     void ContinuationPlanner::clearQuery()
     {
-        ob::Planner::clearQuery();
+        // not ob::Planner::clearQuery(): it calls clear(), which would drop the atlas
+        pis_.clear();
+        pis_.update();
         message_.clear();
         infeasible_ = false;
     }

@@ -363,65 +363,10 @@ namespace cablenav::problem
             checker_->setRequiredMargins(req);
         }
 
-        // --- the query
-        const double taskTol = 1e-6;
-        if (motion_.residual(problem.start) > taskTol)
-            throw InputError(problem.file + ": start: the start pose is not on the " + toString(problem.motion) +
-                             " task (residual " + std::to_string(motion_.residual(problem.start)) + ")");
-        if (motion_.residual(problem.goal) > taskTol)
-            throw InputError(problem.file + ": goal: the goal pose is not on the " + toString(problem.motion) +
-                             " task" +
-                             (problem.motion == MotionType::Slice ? " (its fixed coordinates differ from the start's)"
-                                                                  : "") +
-                             " (residual " + std::to_string(motion_.residual(problem.goal)) + ")");
-        {
-            const Pose d = manifold::PoseMotionChecker::poseDifference(problem.start, problem.goal);
-            if (checker_->poseStepLength(d) < 1e-9)
-                throw InputError(problem.file + ": start and goal are the same pose: nothing to plan");
-        }
+        prepareQuery(problem.start, problem.goal);
 
-        const Eigen::VectorXd ys = motion_.coordinates(problem.start);
-        Eigen::VectorXd yg = motion_.coordinates(problem.goal);
-        Eigen::VectorXd ylo, yhi;
-        motion_.bounds(positionBound_, ylo, yhi);
-        // goal copies: every 2π shift of the periodic coordinates that stays within the bounds
-        std::vector<Eigen::VectorXd> goalYs{yg};
-        for (int j : motion_.periodicCoordinates())
-        {
-            std::vector<Eigen::VectorXd> more;
-            for (const auto &g : goalYs)
-                for (int k : {-1, 1})
-                {
-                    Eigen::VectorXd c = g;
-                    c[j] += 2 * M_PI * k;
-                    if (c[j] >= ylo[j] && c[j] <= yhi[j])
-                        more.push_back(c);
-                }
-            goalYs.insert(goalYs.end(), more.begin(), more.end());
-        }
-
-        {
-            // every space plans in C_kappa: start and goal must be in it
-            const auto c = manifold::makeNavigationConstraint(problem.manifold, problem.model, motion_, makeClearance(problem));
-            for (const auto &[what, q] : {std::pair<std::string, Pose>{"start", problem.start}, {"goal", problem.goal}})
-            {
-                const std::string why = c->liftFailure(q);
-                if (!why.empty())
-                    throw InputError(problem.file + ": " + what + ": " + why);
-            }
-            if (constrained())
-                constraint_ = c;
-        }
         if (constrained())
         {
-            start_ = Eigen::VectorXd(constraint_->getAmbientDimension());
-            constraint_->lift(ys, start_);
-            for (const auto &g : goalYs)
-            {
-                Eigen::VectorXd x(constraint_->getAmbientDimension());
-                constraint_->lift(g, x);
-                goals_.push_back(x);
-            }
             Eigen::VectorXd lo, hi;
             constraint_->ambientBounds(positionBound_, lo, hi);
             auto rv = std::make_shared<ob::RealVectorStateSpace>(constraint_->getAmbientDimension());
@@ -452,8 +397,8 @@ namespace cablenav::problem
         }
         else
         {
-            start_ = ys;
-            goals_ = goalYs;
+            Eigen::VectorXd ylo, yhi;
+            motion_.bounds(positionBound_, ylo, yhi);
             auto rv = std::make_shared<ob::RealVectorStateSpace>(motion_.dimension());
             ob::RealVectorBounds b(motion_.dimension());
             for (unsigned int j = 0; j < motion_.dimension(); ++j)
@@ -479,27 +424,7 @@ namespace cablenav::problem
         else
             si->setMotionValidator(std::make_shared<PoseSpaceMotionValidator>(si, *this));
 
-        // --- start and goal states
-        auto toState = [&](const Eigen::VectorXd &v) {
-            ob::ScopedState<> s(space_);
-            for (unsigned int j = 0; j < v.size(); ++j)
-                s[j] = v[j];
-            return s;
-        };
-        ob::ScopedState<> start = toState(start_);
-        auto goal = std::make_shared<ob::GoalStates>(si);
-        for (const auto &g : goals_)
-            goal->addState(toState(g));
-        setup_->setStartState(start);
-        setup_->setGoal(goal);
-        if (spaceKind_ == SpaceKind::Atlas || spaceKind_ == SpaceKind::TangentBundle)
-        {
-            // anchor charts at start and goal copies (after setting them, before setup())
-            auto atlas = space_->as<ob::AtlasStateSpace>();
-            atlas->anchorChart(setup_->getProblemDefinition()->getStartState(0));
-            for (std::size_t k = 0; k < goal->getStateCount(); ++k)
-                atlas->anchorChart(goal->getState(k));
-        }
+        installQuery();
         setup_->setPlanner(allocatePlanner(si));
         // remaining parameters belong to the planner
         auto planner = setup_->getPlanner();
@@ -526,6 +451,121 @@ namespace cablenav::problem
                 throw InputError("parameter \"" + kv.first + "\" of " + spec + ": cannot set it to \"" + kv.second + "\"");
         }
         setup_->setup();
+    }
+
+    void PlanningContext::prepareQuery(const Pose &start, const Pose &goal)
+    {
+        // --- the query
+        const double taskTol = 1e-6;
+        if (motion_.residual(start) > taskTol)
+            throw InputError(problem_.file + ": start: the start pose is not on the " + toString(problem_.motion) +
+                             " task (residual " + std::to_string(motion_.residual(start)) + ")");
+        if (motion_.residual(goal) > taskTol)
+            throw InputError(problem_.file + ": goal: the goal pose is not on the " + toString(problem_.motion) +
+                             " task" +
+                             (problem_.motion == MotionType::Slice ? " (its fixed coordinates differ from the start's)"
+                                                                  : "") +
+                             " (residual " + std::to_string(motion_.residual(goal)) + ")");
+        {
+            const Pose d = manifold::PoseMotionChecker::poseDifference(start, goal);
+            if (checker_->poseStepLength(d) < 1e-9)
+                throw InputError(problem_.file + ": start and goal are the same pose: nothing to plan");
+        }
+
+        const Eigen::VectorXd ys = motion_.coordinates(start);
+        Eigen::VectorXd yg = motion_.coordinates(goal);
+        Eigen::VectorXd ylo, yhi;
+        motion_.bounds(positionBound_, ylo, yhi);
+        // goal copies: every 2π shift of the periodic coordinates that stays within the bounds
+        std::vector<Eigen::VectorXd> goalYs{yg};
+        for (int j : motion_.periodicCoordinates())
+        {
+            std::vector<Eigen::VectorXd> more;
+            for (const auto &g : goalYs)
+                for (int k : {-1, 1})
+                {
+                    Eigen::VectorXd c = g;
+                    c[j] += 2 * M_PI * k;
+                    if (c[j] >= ylo[j] && c[j] <= yhi[j])
+                        more.push_back(c);
+                }
+            goalYs.insert(goalYs.end(), more.begin(), more.end());
+        }
+
+        {
+            // every space plans in C_kappa: start and goal must be in it
+            const auto c = manifold::makeNavigationConstraint(problem_.manifold, problem_.model, motion_, makeClearance(problem_));
+            for (const auto &[what, q] : {std::pair<std::string, Pose>{"start", start}, {"goal", goal}})
+            {
+                const std::string why = c->liftFailure(q);
+                if (!why.empty())
+                    throw InputError(problem_.file + ": " + what + ": " + why);
+            }
+            if (constrained() && !constraint_)
+                constraint_ = c;
+        }
+        if (constrained())
+        {
+            start_ = Eigen::VectorXd(constraint_->getAmbientDimension());
+            constraint_->lift(ys, start_);
+            goals_.clear();
+            for (const auto &g : goalYs)
+            {
+                Eigen::VectorXd x(constraint_->getAmbientDimension());
+                constraint_->lift(g, x);
+                goals_.push_back(x);
+            }
+        }
+        else
+        {
+            start_ = ys;
+            goals_ = goalYs;
+        }
+    }
+
+    void PlanningContext::installQuery()
+    {
+        auto si = setup_->getSpaceInformation();
+        auto toState = [&](const Eigen::VectorXd &v) {
+            ob::ScopedState<> s(space_);
+            for (unsigned int j = 0; j < v.size(); ++j)
+                s[j] = v[j];
+            return s;
+        };
+        ob::ScopedState<> start = toState(start_);
+        auto goal = std::make_shared<ob::GoalStates>(si);
+        for (const auto &g : goals_)
+            goal->addState(toState(g));
+        setup_->setStartState(start);
+        setup_->setGoal(goal);
+        if (spaceKind_ == SpaceKind::Atlas || spaceKind_ == SpaceKind::TangentBundle)
+        {
+            // anchor charts at start and goal copies (after setting them, before setup())
+            auto atlas = space_->as<ob::AtlasStateSpace>();
+            atlas->anchorChart(setup_->getProblemDefinition()->getStartState(0));
+            for (std::size_t k = 0; k < goal->getStateCount(); ++k)
+                atlas->anchorChart(goal->getState(k));
+        }
+    }
+
+    void PlanningContext::setQuery(const Pose &start, const Pose &goal)
+    {
+        for (const Pose *q : {&start, &goal})
+            if (!q->allFinite() || (*q)[4] < 0 || (*q)[4] > M_PI)
+                throw InputError("query: expected finite poses x y z phi theta sigma with theta in [0, pi]");
+        prepareQuery(start, goal);
+        problem_.start = start;
+        problem_.goal = goal;
+        setup_->getProblemDefinition()->clearStartStates();
+        setup_->getProblemDefinition()->clearSolutionPaths();
+        installQuery();
+        setup_->getPlanner()->clearQuery();
+        setup_->setup();
+    }
+
+    const planning::ContinuationPlanner *PlanningContext::continuation() const
+    {
+        return dynamic_cast<const planning::ContinuationPlanner *>(setup_->getPlanner().get());
     }
 
     void PlanningContext::applyParams(const ParamMap &all)

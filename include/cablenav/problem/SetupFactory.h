@@ -10,6 +10,7 @@
 
 #include "cablenav/manifold/NavigationConstraint.h"
 #include "cablenav/manifold/PoseMotion.h"
+#include "cablenav/planning/ContinuationPlanner.h"
 #include "cablenav/problem/ProblemFile.h"
 
 namespace cablenav::problem
@@ -118,8 +119,17 @@ namespace cablenav::problem
         /// \brief Number of charts of the atlas (0 for other spaces).
         std::size_t charts() const;
 
+        /// \brief A new query on the same problem: validates and lifts start and goal (as at construction) and
+        /// clears the planner's query only, so that an atlas built by earlier queries is reused.
+        void setQuery(const Pose &start, const Pose &goal);
+
+        /// \brief The continuation planner of this context (atlas-astar / atlas-gbf), or null.
+        const planning::ContinuationPlanner *continuation() const;
+
     private:
         void applyParams(const ParamMap &params);
+        void prepareQuery(const Pose &start, const Pose &goal);
+        void installQuery();
         ompl::base::PlannerPtr allocatePlanner(const ompl::base::SpaceInformationPtr &si) const;
 
         Problem problem_;
