@@ -8,7 +8,7 @@
 
 #include <Eigen/LU>
 #include <Eigen/QR>
-#include <Eigen/SVD>
+#include "cablenav/manifold/LinearAlgebra.h"
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/spaces/constraint/AtlasChart.h>
 #include <ompl/base/goals/GoalState.h>
@@ -343,7 +343,7 @@ namespace cablenav::planning
         Eigen::MatrixXd basis;
         if (ok && tangentBasis(x, basis))
         {
-            const Eigen::VectorXd sv = (c.phi.transpose() * basis).jacobiSvd().singularValues();
+            const Eigen::VectorXd sv = manifold::singularValues(c.phi.transpose() * basis);
             ok = sv.minCoeff() >= std::cos(alpha_);
         }
         else

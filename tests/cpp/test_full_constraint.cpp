@@ -150,9 +150,11 @@ namespace
                 generalCase(true)};
     }
 
-    /// motion coordinates of a random pose of the case, within the motion's bounds (θ in [0, π])
-    Eigen::VectorXd randomY(std::mt19937 &rng, const Case &c)
+    /// motion coordinates of a random pose of the case, within the motion's bounds (θ in [0, π]); wide: sampling
+    /// half-widths times 3 (to meet infeasible poses too)
+    Eigen::VectorXd randomY(std::mt19937 &rng, const Case &c, bool wide = false)
     {
+        const double w = wide ? 3.0 : 1.0;
         const MotionMap &mm = c.full->motion();
         std::uniform_real_distribution<double> u(-1.0, 1.0);
         Eigen::VectorXd lo, hi;
@@ -162,9 +164,9 @@ namespace
             Eigen::VectorXd y = mm.coordinates(c.centre);
             if (c.sphere)
                 for (int k = 0; k < y.size(); ++k)
-                    y[k] += c.dl * u(rng);
+                    y[k] += w * c.dl * u(rng);
             else
-                y = mm.coordinates(test::randomPoseNear(rng, c.centre, c.dp, c.da));
+                y = mm.coordinates(test::randomPoseNear(rng, c.centre, w * c.dp, w * c.da));
             if ((y.array() >= lo.array()).all() && (y.array() <= hi.array()).all())
                 return y;
         }
@@ -397,7 +399,7 @@ TEST(FullConstraint, LiftingAnInfeasiblePoseThrowsNamingAMargin)
         int tested = 0;
         for (int tries = 0; tries < 2000 && tested < 5; ++tries)
         {
-            const Eigen::VectorXd y = randomY(rng, c);
+            const Eigen::VectorXd y = randomY(rng, c, true);
             computeFeasibility(c.full->model(), c.full->motion().pose(y), d);
             if (d.feasible || d.singular)
                 continue;
@@ -556,7 +558,7 @@ TEST(FullConstraint, AgreesWithTheReducedFormulation)
         int both = 0, neither = 0;
         for (int t = 0; t < 300; ++t)
         {
-            const Eigen::VectorXd y = randomY(rng, c);
+            const Eigen::VectorXd y = randomY(rng, c, true);
             Eigen::VectorXd xf(c.full->getAmbientDimension()), xr(c.reduced->getAmbientDimension());
             bool okF = true, okR = true;
             try
@@ -594,16 +596,25 @@ TEST(FullConstraint, AgreesWithTheReducedFormulation)
 
 TEST(FullConstraint, ProjectionOfAPerturbedStateReturnsToTheManifold)
 {
+    // OMPL's Newton projection (ompl::base::Constraint::project) from a point off M as an atlas makes them: a step in
+    // the tangent space (ambient length 0.02) plus isotropic noise. (Isotropic noise alone must stay small: the
+    // v_i ellipsoid vᵀ B̂ v = 1 has semi-axes from about 1e-5 to 1e-1 ambient units, cond(B) being 1e4..1e6.)
     for (const Case &c : allCases())
     {
         std::mt19937 rng(91);
+        std::normal_distribution<double> n;
+        const unsigned int m = c.full->motion().dimension();
         const auto xs = liftedStates(c, 10, 92);
         ASSERT_GE(xs.size(), 5u);
         HexapodData d;
         int converged = 0;
         for (const auto &x0 : xs)
         {
-            Eigen::VectorXd x = perturbed(rng, x0, 1e-3, 1e-4);
+            const TestSVD svd(J(*c.full, x0), Eigen::ComputeFullV);
+            Eigen::VectorXd xi(m);
+            for (unsigned int k = 0; k < m; ++k)
+                xi[k] = n(rng);
+            Eigen::VectorXd x = perturbed(rng, x0 + 0.02 * svd.matrixV().rightCols(m) * xi.normalized(), 0, 1e-6);
             ASSERT_GT(F(*c.full, x).norm(), 1e-6);
             const bool ok = c.full->project(x);
             EXPECT_TRUE(ok) << c.name;
@@ -616,12 +627,44 @@ TEST(FullConstraint, ProjectionOfAPerturbedStateReturnsToTheManifold)
             EXPECT_TRUE(d.feasible) << c.name;
             // and the projected state is the lift of its pose
             Eigen::VectorXd xl(x.size());
-            c.full->lift(x.head(c.full->motion().dimension()), xl);
+            c.full->lift(x.head(m), xl);
             EXPECT_LE((xl - x).cwiseAbs().maxCoeff(), 1e-6 * (1 + x.cwiseAbs().maxCoeff())) << c.name;
-            EXPECT_NEAR((c.full->tensions(x) - d.f0).norm(), 0, 1e-7) << c.name;
-            EXPECT_NEAR((c.full->halfWidths(x) - d.v).norm(), 0, 1e-7) << c.name;
+            EXPECT_NEAR((c.full->tensions(x) - d.f0).norm(), 0, 1e-7 * (1 + d.f0.norm())) << c.name;
+            EXPECT_NEAR((c.full->halfWidths(x) - d.v).norm(), 0, 1e-7 * (1 + d.v.norm())) << c.name;
         }
         EXPECT_EQ(converged, static_cast<int>(xs.size())) << c.name;
+    }
+}
+
+TEST(FullConstraint, ProjectionFromLongerTangentSteps)
+{
+    // information only (the rate depends on the robot): how often OMPL's plain Newton projection converges, onto
+    // M⁺ with a feasible pose, from tangent steps of 0.05 and 0.1
+    for (const Case &c : {robot1Free(), robot1Slice(), robot2Sphere(false)})
+    {
+        std::mt19937 rng(93);
+        std::normal_distribution<double> n;
+        const unsigned int m = c.full->motion().dimension();
+        const auto xs = liftedStates(c, 30, 94);
+        HexapodData d;
+        for (double step : {0.05, 0.1})
+        {
+            int ok = 0;
+            for (const auto &x0 : xs)
+            {
+                const TestSVD svd(J(*c.full, x0), Eigen::ComputeFullV);
+                Eigen::VectorXd xi(m);
+                for (unsigned int k = 0; k < m; ++k)
+                    xi[k] = n(rng);
+                Eigen::VectorXd x = x0 + step * svd.matrixV().rightCols(m) * xi.normalized();
+                if (!c.full->project(x))
+                    continue;
+                computeFeasibility(c.full->model(), c.full->pose(x), d);
+                ok += d.feasible && c.full->inPositiveBranch(x);
+            }
+            std::cout << "[ info ] " << c.name << ": tangent step " << step << ": " << ok << " / " << xs.size()
+                      << " projections converged onto M+ at a feasible pose\n";
+        }
     }
 }
 

@@ -22,32 +22,39 @@ namespace cablenav::manifold
     ///     [m+72, m+78)  s_i                 lower-tension barriers (Eq. 11), in (0, 1] above the clearance
     ///     [m+78, m+84)  t_i                 upper-tension barriers (Eq. 12), in (0, 1] above the clearance
     ///
-    /// Scaling (all equations dimensionless; user units only at the boundary):
-    /// - L = model.characteristicLength() (length scale), F = max_i f_hi,i (tension scale),
+    /// Scaling (navigation-manifold.md §5; all equations dimensionless, user units only at the boundary):
+    /// - L = model.characteristicLength() (length scale), F = max_i max(|f_lo,i|, |f_hi,i|) (tension scale),
     ///   D = diag(1, 1, 1, L, L, L) (wrench scale: moments divided by L).
     /// - Ĵ = D⁻¹ J = [u_i ; (a_i / L) × u_i], u_i = d̂_i / l̂_i. Ê(q) = F² D E(q) D, so B̂ = Ĵᵀ Ê Ĵ = F² B and
-    ///   v̂ᵀ B̂ v̂ = vᵀ B v. ŵ̂0 = D⁻¹ ŵ0(q) / F.
-    /// - Barriers: K_g,i = 1 / (clearance.length · (l_hi,i − l_lo,i)) (g_i ≤ 1 ⇔ (l − l_lo)(l_hi − l) ≥
-    ///   clearance.length · (l_hi − l_lo), i.e. about: the smaller length margin ≥ clearance.length),
-    ///   K_s = K_t = 1 / clearance.tension (s_i, t_i ≤ 1 ⇔ tension margin ≥ clearance.tension).
-    /// - Reference wrench spread: Ŝ0 = D⁻¹ Einv(c = 0) D⁻¹ / F² (the scaled inverse load shape, with the
-    ///   Minkowski bound of Eq. 23 when there is a contact), λ_lo, λ_hi its extreme eigenvalues.
-    ///   ρ5 = sqrt(λ_hi) / 2 (≈ the scaled tension half-width: Eq. 5 rows then have O(1) derivatives),
-    ///   ρ6 = sqrt(λ_lo · λ_hi) (centres the spread of B̂ — which is intrinsic, ≈ λ_hi/λ_lo — around 1).
+    ///   v̂ᵀ B̂ v̂ = vᵀ B v. ŵ̂0 = D⁻¹ ŵ0(q) / F. ĉ = c / L.
+    /// - Barrier variables: K_g,i = 1 / (clearance.length · (l_hi,i − l_lo,i)), so g_i ≤ 1 ⇔ (l − l_lo)(l_hi − l) ≥
+    ///   clearance.length · (l_hi − l_lo), i.e. about: the smaller length margin ≥ clearance.length;
+    ///   K_s = K_t = 1 / clearance.tension (barrierScale()), so s_i, t_i ≤ 1 ⇔ tension margin ≥ clearance.tension.
+    /// - Row weights. Barrier rows: ρ_g = 1 / sqrt(K_g (l_hi − l_lo) L) = sqrt(clearance.length / L),
+    ///   ρ_s = ρ_t = 1 / sqrt(K_s F): the row's two entries, ρ/b and ρ K u b (u = L or F, the unit of the margin's
+    ///   variable), then have the product 1 and both stay below sqrt(K u) (instead of K u) on b ∈ (0, 1].
+    ///   Eqs. 5 and 6, from Ŝ0 = D⁻¹ Einv(c = 0) D⁻¹ / F² (the scaled inverse load shape, Minkowski bound of
+    ///   Eq. 23 with a contact) with extreme eigenvalues λ_lo, λ_hi: ρ5 = sqrt(λ_hi) / 2 (about the scaled tension
+    ///   half-width, so that ∂Eq5/∂v̂_i,i = 2 ρ5 / v̂_i,i is O(1)), ρ6 = sqrt(λ_lo · λ_hi) (puts the spread of
+    ///   ρ6 B̂, which is intrinsic, symmetrically around 1).
     ///
     /// Equations (rows, in this order):
     ///
     ///     [0, 18)   d̂_i − (p + R b_i − a_i) / L                                    Eq. 1
     ///     [18, 24)  l̂_i² − d̂_i · d̂_i                                              Eq. 2
-    ///     [24, 30)  K_g,i (l_i − l_lo,i)(l_hi,i − l_i) g_i − 1                       Eq. 10
+    ///     [24, 30)  ρ_g (K_g,i (l_i − l_lo,i)(l_hi,i − l_i) g_i − 1)                 Eq. 10
     ///     [30, 36)  Ĵ f̂0 − ŵ̂0(q)                                                   Eq. 4
     ///     [36, 42)  ρ5 (v̂_iᵀ B̂ v̂_i − 1)                                            Eq. 5
     ///     [42, 72)  ρ6 (B̂ v̂_i)_k, k ≠ i ascending, 5 rows per cable at 42 + 5i      Eq. 6
-    ///     [72, 78)  K_s (f0_i − v_i,i − f_lo,i) s_i − 1                              Eq. 11
-    ///     [78, 84)  K_t (f_hi,i − f0_i − v_i,i) t_i − 1                              Eq. 12
+    ///     [72, 78)  ρ_s (K_s (f0_i − v_i,i − f_lo,i) s_i − 1)                        Eq. 11
+    ///     [78, 84)  ρ_t (K_t (f_hi,i − f0_i − v_i,i) t_i − 1)                        Eq. 12
     ///
-    /// With these scales the Jacobian of Robot 1 has a condition number of about 1e5 (the raw system in mm,
-    /// N·mm and plain reciprocal barriers: about 1e12 and more). function() and jacobian() do not allocate.
+    /// Conditioning. The v_i columns of the Jacobian carry B̂ (Eq. 6), so cond(B) = cond(Jᵀ E J) — a property of
+    /// the robot and load at the pose that no diagonal scaling changes — is a floor; with the scaling above the
+    /// Jacobian reaches it (within 0.1 % on Robot 1). Robot 1 (tests/cpp/test_full_constraint.cpp, 100 random
+    /// feasible states): free motion median 1.6e5, 90 % 4.1e5, max 2.2e6; (φ, θ) slice median 5.2e4, max 1.0e6.
+    /// The raw system (mm, N·mm, plain reciprocal barriers): median 7e11 (free), 2.6e12 (slice).
+    /// function() and jacobian() do not allocate.
     class FullNavigationConstraint : public NavigationConstraint
     {
     public:

@@ -1,0 +1,324 @@
+// The reduced navigation constraint, motion maps and the pose-space motion checker, against finite
+// differences and the closed-form oracle.
+#include <cmath>
+#include <random>
+
+#include "cablenav/manifold/LinearAlgebra.h"
+#include <gtest/gtest.h>
+
+#include "TestUtil.h"
+#include "cablenav/Errors.h"
+#include "cablenav/manifold/NavigationConstraint.h"
+#include "cablenav/manifold/PoseMotion.h"
+#include "cablenav/problem/SetupFactory.h"
+
+using namespace cablenav;
+using namespace cablenav::manifold;
+
+namespace
+{
+    struct Case
+    {
+        std::string name;
+        problem::Problem pb;
+        MotionMap motion;
+    };
+
+    std::vector<Case> cases()
+    {
+        std::vector<Case> c;
+        for (const char *n : {"robot1_qs_qg", "robot2_q2_q3", "robot2_q2_q3_sigma_free", "robot2_q2_q3_free"})
+        {
+            auto pb = test::loadPaperProblem(n);
+            c.push_back({n, pb, problem::makeMotionMap(pb, problem::defaultPositionScale(pb))});
+        }
+        // the free 6-D motion of Robot 1
+        auto pb = test::loadPaperProblem("robot1_qs_qg");
+        c.push_back({"robot1_free", pb, MotionMap::free(problem::defaultPositionScale(pb))});
+        return c;
+    }
+
+    /// random feasible motion coordinates near the start (by rejection)
+    std::vector<Eigen::VectorXd> feasibleSamples(const Case &c, std::mt19937 &rng, int n, double spread)
+    {
+        std::vector<Eigen::VectorXd> out;
+        std::normal_distribution<double> g(0, spread);
+        const Eigen::VectorXd y0 = c.motion.coordinates(c.pb.start);
+        model::HexapodData d;
+        for (int tries = 0; tries < 20000 && static_cast<int>(out.size()) < n; ++tries)
+        {
+            Eigen::VectorXd y = y0;
+            for (int j = 0; j < y.size(); ++j)
+                y[j] += g(rng);
+            const Pose q = c.motion.pose(y);
+            if (q[4] < 0 || q[4] > M_PI)
+                continue;
+            model::computeFeasibility(*c.pb.model, q, d);
+            if (d.feasible && (d.margins.head<12>().array() > problem::makeClearance(c.pb).length).all() &&
+                (d.margins.tail<12>().array() > problem::makeClearance(c.pb).tension).all())
+                out.push_back(y);
+        }
+        return out;
+    }
+
+    void expectJacobianMatchesFD(const ompl::base::Constraint &con, const Eigen::VectorXd &x, const std::string &where)
+    {
+        const unsigned int n = con.getAmbientDimension(), m = con.getCoDimension();
+        Eigen::MatrixXd J(m, n), fd(m, n);
+        con.jacobian(x, J);
+        Eigen::VectorXd fp(m), fm(m);
+        for (unsigned int j = 0; j < n; ++j)
+        {
+            const double h = std::cbrt(std::numeric_limits<double>::epsilon()) * std::max(1.0, std::abs(x[j]));
+            Eigen::VectorXd xp = x, xm = x;
+            xp[j] += h;
+            xm[j] -= h;
+            con.function(xp, fp);
+            con.function(xm, fm);
+            fd.col(j) = (fp - fm) / (2 * h);
+        }
+        for (unsigned int i = 0; i < m; ++i)
+            for (unsigned int j = 0; j < n; ++j)
+                ASSERT_NEAR(J(i, j), fd(i, j), 1e-5 * (1 + std::abs(fd(i, j)))) << where << " row " << i << " col " << j;
+    }
+}  // namespace
+
+TEST(MotionMap, JacobianAndInverse)
+{
+    std::mt19937 rng(11);
+    for (const auto &c : cases())
+    {
+        for (const auto &y : feasibleSamples(c, rng, 10, 0.2))
+        {
+            EXPECT_NEAR((c.motion.coordinates(c.motion.pose(y)) - y).norm(), 0, 1e-9) << c.name;
+            EXPECT_NEAR(c.motion.residual(c.motion.pose(y)), 0, 1e-9) << c.name;
+            Eigen::Matrix<double, 6, Eigen::Dynamic> D(6, c.motion.dimension());
+            c.motion.jacobian(y, D);
+            for (unsigned int k = 0; k < c.motion.dimension(); ++k)
+            {
+                const double h = 1e-6;
+                Eigen::VectorXd yp = y, ym = y;
+                yp[k] += h;
+                ym[k] -= h;
+                const Pose fd = (c.motion.pose(yp) - c.motion.pose(ym)) / (2 * h);
+                EXPECT_NEAR((fd - D.col(k)).norm(), 0, 1e-6 * (1 + fd.norm())) << c.name;
+            }
+        }
+    }
+}
+
+TEST(ReducedConstraint, JacobianMatchesFiniteDifferencesOnAndOffTheManifold)
+{
+    std::mt19937 rng(12);
+    std::normal_distribution<double> g(0, 1);
+    for (const auto &c : cases())
+    {
+        ReducedNavigationConstraint con(c.pb.model, c.motion, problem::makeClearance(c.pb));
+        for (const auto &y : feasibleSamples(c, rng, 8, 0.2))
+        {
+            Eigen::VectorXd x(con.getAmbientDimension());
+            con.lift(y, x);
+            expectJacobianMatchesFD(con, x, c.name + " on M");
+            Eigen::VectorXd xo = x;
+            for (int j = 0; j < xo.size(); ++j)
+                xo[j] += 0.01 * g(rng) * (j < static_cast<int>(c.motion.dimension()) ? 1.0 : x[j]);
+            expectJacobianMatchesFD(con, xo, c.name + " off M");
+        }
+    }
+}
+
+TEST(ReducedConstraint, NearTheBorderJacobianStillMatchesAndHasFullRank)
+{
+    // walk from qs towards qg (the straight segment leaves C) until the smallest tension margin is a few clearances
+    const auto pb = test::loadPaperProblem("robot1_qs_qg");
+    const auto motion = problem::makeMotionMap(pb, problem::defaultPositionScale(pb));
+    const Clearance cl = problem::makeClearance(pb);
+    ReducedNavigationConstraint con(pb.model, motion, cl);
+    model::HexapodData d;
+    int found = 0;
+    for (int k = 0; k <= 2000 && found < 5; ++k)
+    {
+        const Pose q = pb.start + (pb.goal - pb.start) * (k / 2000.0);
+        model::computeFeasibility(*pb.model, q, d);
+        if (!d.feasible)
+            break;
+        if (d.margins.tail<12>().minCoeff() < 3 * cl.tension && d.margins.tail<12>().minCoeff() > cl.tension)
+        {
+            ++found;
+            const Eigen::VectorXd x = con.liftPose(q);
+            expectJacobianMatchesFD(con, x, "near border");
+            Eigen::MatrixXd J(con.getCoDimension(), con.getAmbientDimension());
+            con.jacobian(x, J);
+            const Eigen::VectorXd sv = singularValues(J);
+            EXPECT_GT(sv.minCoeff() / sv.maxCoeff(), 1e-8);
+        }
+    }
+    EXPECT_GT(found, 0);
+}
+
+TEST(ReducedConstraint, FullRankOnSampledStates)
+{
+    std::mt19937 rng(13);
+    double worst = 0;
+    for (const auto &c : cases())
+    {
+        ReducedNavigationConstraint con(c.pb.model, c.motion, problem::makeClearance(c.pb));
+        for (const auto &y : feasibleSamples(c, rng, 20, 0.3))
+        {
+            Eigen::VectorXd x(con.getAmbientDimension());
+            con.lift(y, x);
+            Eigen::MatrixXd J(con.getCoDimension(), con.getAmbientDimension());
+            con.jacobian(x, J);
+            const Eigen::VectorXd sv = singularValues(J);
+            worst = std::max(worst, sv.maxCoeff() / sv.minCoeff());
+            EXPECT_GT(sv.minCoeff(), 0.5) << c.name;  // the barrier columns alone give singular values >= 1
+        }
+    }
+    RecordProperty("worst_condition_number", std::to_string(worst));
+}
+
+TEST(ReducedConstraint, LiftedStatesAreOnMAndValidityAgreesWithTheOracle)
+{
+    std::mt19937 rng(14);
+    std::normal_distribution<double> g(0, 0.6);
+    for (const auto &c : cases())
+    {
+        const Clearance cl = problem::makeClearance(c.pb);
+        ReducedNavigationConstraint con(c.pb.model, c.motion, cl);
+        const double bound = c.pb.model->limits().lengthHi.maxCoeff();
+        model::HexapodData d;
+        int agreeFeasible = 0, agreeInfeasible = 0;
+        const Eigen::VectorXd y0 = c.motion.coordinates(c.pb.start);
+        for (int t = 0; t < 300; ++t)
+        {
+            Eigen::VectorXd y = y0;
+            for (int j = 0; j < y.size(); ++j)
+                y[j] += g(rng);
+            const Pose q = c.motion.pose(y);
+            model::computeFeasibility(*c.pb.model, q, d);
+            Eigen::VectorXd lo, hi;
+            c.motion.bounds(bound, lo, hi);
+            const bool inBounds = ((y.array() >= lo.array()) && (y.array() <= hi.array())).all();
+            const bool oracle = inBounds && d.feasible && (d.margins.head<12>().array() >= cl.length).all() &&
+                                (d.margins.tail<12>().array() >= cl.tension).all();
+            Eigen::VectorXd x(con.getAmbientDimension());
+            if (con.liftFailure(q).empty())
+            {
+                con.lift(y, x);
+                Eigen::VectorXd F(con.getCoDimension());
+                con.function(x, F);
+                EXPECT_LT(F.norm(), 1e-10);
+                EXPECT_TRUE(con.inPositiveBranch(x));
+                EXPECT_EQ(con.isValidState(x, bound), oracle) << c.name;
+                ++agreeFeasible;
+            }
+            else
+            {
+                // liftFailure also names margins below the clearance; lift itself refuses infeasible poses only
+                EXPECT_FALSE(oracle);
+                if (!d.feasible)
+                {
+                    EXPECT_THROW(con.lift(y, x), InputError);
+                }
+                // a state with the pose's barrier values flipped in sign is on M but on another branch
+                if (d.feasible)
+                    continue;
+                if (!d.singular && (d.margins.array() != 0).all())
+                {
+                    x.head(c.motion.dimension()) = y;
+                    for (int k = 0; k < 24; ++k)
+                        x[c.motion.dimension() + k] = 1.0 / (con.barrierScale()[k] * d.margins[k]);
+                    Eigen::VectorXd F(con.getCoDimension());
+                    con.function(x, F);
+                    EXPECT_LT(F.norm(), 1e-8);           // on M ...
+                    EXPECT_FALSE(con.inPositiveBranch(x));  // ... but not on M+
+                    EXPECT_FALSE(con.isValidState(x, bound));
+                    ++agreeInfeasible;
+                }
+            }
+        }
+        EXPECT_GT(agreeFeasible, 5) << c.name;
+        EXPECT_GT(agreeInfeasible, 5) << c.name;
+    }
+}
+
+TEST(ReducedConstraint, LiftingAnInfeasiblePoseNamesTheMargins)
+{
+    const auto pb = test::loadPaperProblem("robot1_qs_qg");
+    const auto motion = problem::makeMotionMap(pb, problem::defaultPositionScale(pb));
+    ReducedNavigationConstraint con(pb.model, motion, problem::makeClearance(pb));
+    const Pose mid = 0.5 * (pb.start + pb.goal);  // on the straight segment, outside C
+    try
+    {
+        con.liftPose(mid);
+        FAIL();
+    }
+    catch (const InputError &e)
+    {
+        EXPECT_NE(std::string(e.what()).find("fmin"), std::string::npos) << e.what();
+    }
+}
+
+TEST(PoseMotionChecker, RejectsTheStraightSegmentAndAcceptsShortFeasibleOnes)
+{
+    const auto pb = test::loadPaperProblem("robot1_qs_qg");
+    const auto motion = problem::makeMotionMap(pb, problem::defaultPositionScale(pb));
+    PoseMotionChecker checker(pb.model, motion);
+    const auto r = checker.checkPoses(pb.start, pb.goal);
+    EXPECT_FALSE(r.valid);
+    EXPECT_GT(r.firstViolationAt, 0);
+    EXPECT_LT(r.firstViolationAt, 1);
+    Pose q = pb.start;
+    q[3] += 0.05;
+    const auto ok = checker.checkPoses(pb.start, q);
+    EXPECT_TRUE(ok.valid);
+    EXPECT_GT(ok.minMargin, 0);
+    // phi wraps: -3.1 to 3.1 is a 0.083 rad motion through ±pi, not 6.2 rad
+    Pose a = pb.start, b = pb.start;
+    a[3] = -3.1;
+    b[3] = 3.1;
+    EXPECT_NEAR(PoseMotionChecker::poseDifference(a, b)[3], 6.2 - 2 * M_PI, 1e-12);
+}
+
+TEST(PoseMotionChecker, DoesNotJumpTheBandAlongASingularityCurve)
+{
+    // on the segment from qs to (-1.2, 2.0) det J changes sign; take two feasible poses close to either side
+    // of the sign change and check the motion between them at a resolution coarser than the band
+    const auto pb = test::loadPaperProblem("robot1_nopath");
+    const auto motion = problem::makeMotionMap(pb, problem::defaultPositionScale(pb));
+    model::HexapodData d;
+    const int n = 20000;
+    double prevDet = 0;
+    int crossings = 0;
+    for (int k = 0; k <= n; ++k)
+    {
+        const Pose q = pb.start + (pb.goal - pb.start) * (static_cast<double>(k) / n);
+        model::computeFeasibility(*pb.model, q, d);
+        if (k > 0 && prevDet * d.detJ < 0)
+        {
+            ++crossings;
+            // feasible poses on either side, as close as possible
+            int lo = k - 1, hi = k;
+            auto feasibleAt = [&](int i) {
+                model::computeFeasibility(*pb.model, pb.start + (pb.goal - pb.start) * (static_cast<double>(i) / n), d);
+                return d.feasible;
+            };
+            while (lo > 0 && !feasibleAt(lo))
+                --lo;
+            while (hi < n && !feasibleAt(hi))
+                ++hi;
+            const Pose a = pb.start + (pb.goal - pb.start) * (static_cast<double>(lo) / n);
+            const Pose b = pb.start + (pb.goal - pb.start) * (static_cast<double>(hi) / n);
+            if (!feasibleAt(lo) || !feasibleAt(hi))
+                continue;
+            for (double res : {0.005, 0.05, 0.5})
+            {
+                PoseMotionChecker checker(pb.model, motion, res);
+                EXPECT_FALSE(checker.checkPoses(a, b).valid)
+                    << "band of width " << (b - a).norm() << " jumped at resolution " << res;
+            }
+        }
+        prevDet = d.detJ;
+    }
+    EXPECT_GT(crossings, 0);
+}
