@@ -620,6 +620,16 @@ namespace cablenav::planning
         goalIndex = goalIn(startChart);
         if (goalIndex >= 0)
             goalChart = startChart;
+        // multi-query: a goal already in a chart connected to the start's is answered by graph search alone
+        for (std::size_t gi = 0; goalChart < 0 && gi < goals.size() && chartsBefore > 0; ++gi)
+        {
+            const int c = findChart(goals[gi]);
+            if (c >= 0 && !shortestPath(startChart, c).empty())
+            {
+                goalChart = c;
+                goalIndex = static_cast<int>(gi);
+            }
+        }
         while (goalChart < 0 && !open.empty() && !limitHit())
         {
             auto [k, c] = open.top();

@@ -7,6 +7,7 @@
 
 #include <ompl/base/ConstrainedSpaceInformation.h>
 #include <ompl/base/DiscreteMotionValidator.h>
+#include <ompl/base/ProjectionEvaluator.h>
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/constraint/AtlasStateSpace.h>
@@ -32,7 +33,6 @@
 #include <ompl/geometric/planners/prm/SPARStwo.h>
 #include <ompl/geometric/planners/rrt/BiTRRT.h>
 #include <ompl/geometric/planners/rrt/InformedRRTstar.h>
-#include <ompl/geometric/planners/rrt/LBTRRT.h>
 #include <ompl/geometric/planners/rrt/LazyRRT.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -78,7 +78,6 @@ namespace cablenav::problem
                 {"lazyrrt", alloc<og::LazyRRT>()},
                 {"trrt", alloc<og::TRRT>()},
                 {"bitrrt", alloc<og::BiTRRT>()},
-                {"lbtrrt", alloc<og::LBTRRT>()},
                 {"kpiece1", alloc<og::KPIECE1>()},
                 {"bkpiece1", alloc<og::BKPIECE1>()},
                 {"lbkpiece1", alloc<og::LBKPIECE1>()},
@@ -234,6 +233,37 @@ namespace cablenav::problem
 
         private:
             const PlanningContext &ctx_;
+        };
+        /// KPIECE, SBL, ProjEST, PDST, ... project onto the motion coordinates (at most the first three). OMPL
+        /// 1.5.2's default projection of a small RealVectorStateSpace aborts inside libompl (an Eigen resize
+        /// assertion), and on the constrained spaces a random projection of the barrier variables says little.
+        class MotionCoordinateProjection : public ob::ProjectionEvaluator
+        {
+        public:
+            MotionCoordinateProjection(const ob::StateSpace *space, const PlanningContext &ctx)
+              : ob::ProjectionEvaluator(space), ctx_(ctx), dim_(std::min(3u, ctx.motion().dimension()))
+            {
+                Eigen::VectorXd lo, hi;
+                ctx.motion().bounds(ctx.positionBound(), lo, hi);
+                cellSizes_.resize(dim_);
+                for (unsigned int j = 0; j < dim_; ++j)
+                    cellSizes_[j] = (hi[j] - lo[j]) / 20.0;
+            }
+            unsigned int getDimension() const override
+            {
+                return dim_;
+            }
+            void defaultCellSizes() override
+            {
+            }
+            void project(const ob::State *state, Eigen::Ref<Eigen::VectorXd> projection) const override
+            {
+                projection = ctx_.motionCoordinates(state).head(dim_);
+            }
+
+        private:
+            const PlanningContext &ctx_;
+            unsigned int dim_;
         };
     }  // namespace
 
@@ -450,6 +480,9 @@ namespace cablenav::problem
             if (!planner->params().setParam(kv.first, kv.second))
                 throw InputError("parameter \"" + kv.first + "\" of " + spec + ": cannot set it to \"" + kv.second + "\"");
         }
+        // the space's setup registers its default projections: ours replaces them before the planner's setup
+        si->setup();
+        space_->registerDefaultProjection(std::make_shared<MotionCoordinateProjection>(space_.get(), *this));
         setup_->setup();
     }
 

@@ -1,0 +1,283 @@
+// The continuation planner on textbook manifolds (sphere, torus, 3-sphere) and on the paper's queries.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <ompl/base/ConstrainedSpaceInformation.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/constraint/AtlasStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/util/Console.h>
+
+#include "TestUtil.h"
+#include "cablenav/planning/ContinuationPlanner.h"
+#include "cablenav/problem/Planning.h"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using namespace cablenav;
+using planning::ContinuationPlanner;
+
+namespace
+{
+    /// unit sphere S^(n-1) in R^n
+    class SphereConstraint : public ob::Constraint
+    {
+    public:
+        explicit SphereConstraint(unsigned int n) : ob::Constraint(n, 1)
+        {
+        }
+        void function(const Eigen::Ref<const Eigen::VectorXd> &x, Eigen::Ref<Eigen::VectorXd> out) const override
+        {
+            out[0] = x.norm() - 1;
+        }
+        void jacobian(const Eigen::Ref<const Eigen::VectorXd> &x, Eigen::Ref<Eigen::MatrixXd> out) const override
+        {
+            out = x.transpose().normalized();
+        }
+    };
+
+    /// torus in R^3: (sqrt(x² + y²) - R)² + z² = r²
+    class TorusConstraint : public ob::Constraint
+    {
+    public:
+        TorusConstraint(double R, double r) : ob::Constraint(3, 1), R_(R), r_(r)
+        {
+        }
+        void function(const Eigen::Ref<const Eigen::VectorXd> &x, Eigen::Ref<Eigen::VectorXd> out) const override
+        {
+            const double q = std::hypot(x[0], x[1]);
+            out[0] = std::hypot(q - R_, x[2]) - r_;
+        }
+        void jacobian(const Eigen::Ref<const Eigen::VectorXd> &x, Eigen::Ref<Eigen::MatrixXd> out) const override
+        {
+            const double q = std::hypot(x[0], x[1]);
+            const double d = std::hypot(q - R_, x[2]);
+            out(0, 0) = (q - R_) / d * x[0] / q;
+            out(0, 1) = (q - R_) / d * x[1] / q;
+            out(0, 2) = x[2] / d;
+        }
+        Eigen::Vector3d point(double u, double v) const
+        {
+            return {(R_ + r_ * std::cos(v)) * std::cos(u), (R_ + r_ * std::cos(v)) * std::sin(u), r_ * std::sin(v)};
+        }
+
+    private:
+        double R_, r_;
+    };
+
+    struct Textbook
+    {
+        std::shared_ptr<ob::AtlasStateSpace> space;
+        og::SimpleSetupPtr ss;
+        std::shared_ptr<ContinuationPlanner> planner;
+    };
+
+    Textbook makeTextbook(const ob::ConstraintPtr &c, const Eigen::VectorXd &start, const Eigen::VectorXd &goal,
+                          double radius)
+    {
+        const unsigned int n = c->getAmbientDimension();
+        auto rv = std::make_shared<ob::RealVectorStateSpace>(n);
+        rv->setBounds(-5, 5);
+        Textbook t;
+        t.space = std::make_shared<ob::AtlasStateSpace>(rv, c);
+        auto si = std::make_shared<ob::ConstrainedSpaceInformation>(t.space);
+        t.ss = std::make_shared<og::SimpleSetup>(si);
+        t.ss->setStateValidityChecker([](const ob::State *) { return true; });
+        ob::ScopedState<> s(t.space), g(t.space);
+        s->as<ob::ConstrainedStateSpace::StateType>()->copy(start);
+        g->as<ob::ConstrainedStateSpace::StateType>()->copy(goal);
+        t.ss->setStartAndGoalStates(s, g);
+        t.planner = std::make_shared<ContinuationPlanner>(si);
+        t.planner->setRadius(radius);
+        t.ss->setPlanner(t.planner);
+        t.ss->setup();
+        return t;
+    }
+
+    /// every chart closed, and random points of the manifold lie in some chart's ball
+    void expectClosedCovering(const ContinuationPlanner &p, const std::function<Eigen::VectorXd(std::mt19937 &)> &sample,
+                              double epsilon)
+    {
+        for (std::size_t i = 0; i < p.chartCount(); ++i)
+        {
+            const auto info = p.chartInfo(i);
+            EXPECT_FALSE(info.open) << "chart " << i << " still open";
+        }
+        std::mt19937 rng(5);
+        int uncovered = 0;
+        for (int t = 0; t < 500; ++t)
+        {
+            const Eigen::VectorXd x = sample(rng);
+            bool covered = false;
+            for (std::size_t i = 0; i < p.chartCount() && !covered; ++i)
+            {
+                const auto info = p.chartInfo(i);
+                covered = !info.frontier && (x - info.centre).norm() <= info.radius * (1 + epsilon);
+            }
+            uncovered += !covered;
+        }
+        EXPECT_EQ(uncovered, 0);
+    }
+
+    Eigen::VectorXd randomUnit(std::mt19937 &rng, int n)
+    {
+        std::normal_distribution<double> g;
+        Eigen::VectorXd v(n);
+        for (int i = 0; i < n; ++i)
+            v[i] = g(rng);
+        return v.normalized();
+    }
+}  // namespace
+
+TEST(ContinuationTextbook, SphereAtlasClosesAndCovers)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    // the goal is off the manifold: it is never reached, so A* covers the whole sphere and proves it
+    const Eigen::Vector3d start(1, 0, 0), goal(0, 0, 3);
+    auto t = makeTextbook(std::make_shared<SphereConstraint>(3), start, goal, 0.2);
+    const auto status = t.ss->solve(ob::timedPlannerTerminationCondition(120.0));
+    EXPECT_EQ(status, ob::PlannerStatus::ABORT);
+    EXPECT_TRUE(t.planner->provedInfeasible());
+    EXPECT_NE(t.planner->lastMessage().find("no path at resolution"), std::string::npos);
+    EXPECT_GT(t.planner->chartCount(), 100u);
+    expectClosedCovering(*t.planner, [](std::mt19937 &rng) { return randomUnit(rng, 3); }, 0.01);
+    // the charts live in OMPL's atlas too
+    EXPECT_GE(t.space->getChartCount(), t.planner->chartCount());
+}
+
+TEST(ContinuationTextbook, TorusAtlasClosesAndCovers)
+{
+    auto torus = std::make_shared<TorusConstraint>(2.0, 0.7);
+    auto t = makeTextbook(torus, torus->point(0, 0), Eigen::Vector3d(0, 0, 4), 0.25);
+    t.ss->solve(ob::timedPlannerTerminationCondition(120.0));
+    EXPECT_TRUE(t.planner->provedInfeasible());
+    std::uniform_real_distribution<double> u(-M_PI, M_PI);
+    expectClosedCovering(*t.planner, [&](std::mt19937 &rng) { return Eigen::VectorXd(torus->point(u(rng), u(rng))); },
+                         0.01);
+}
+
+TEST(ContinuationTextbook, ThreeSphereAtlasClosesAndCovers)
+{
+    Eigen::VectorXd start = Eigen::VectorXd::Zero(4), goal = Eigen::VectorXd::Zero(4);
+    start[0] = 1;
+    goal[3] = 3;
+    auto t = makeTextbook(std::make_shared<SphereConstraint>(4), start, goal, 0.35);
+    t.ss->solve(ob::timedPlannerTerminationCondition(300.0));
+    EXPECT_TRUE(t.planner->provedInfeasible()) << t.planner->lastMessage();
+    expectClosedCovering(*t.planner, [](std::mt19937 &rng) { return randomUnit(rng, 4); }, 0.01);
+}
+
+TEST(ContinuationTextbook, AStarPathOnTheSphereIsNearTheGreatCircle)
+{
+    const double r = 0.15;
+    const Eigen::Vector3d start(1, 0, 0), goal = Eigen::Vector3d(-0.3, 0.9, 0.2).normalized();
+    auto t = makeTextbook(std::make_shared<SphereConstraint>(3), start, goal, r);
+    t.planner->setSmoothing(false);
+    // cost: great-circle distance, so the heuristic is admissible
+    t.planner->setCostFunction([](const Eigen::VectorXd &a, const Eigen::VectorXd &b) {
+        return std::atan2(a.head<3>().cross(b.head<3>()).norm(), a.dot(b));
+    });
+    ASSERT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(60.0)), ob::PlannerStatus::EXACT_SOLUTION);
+    const auto &path = t.ss->getSolutionPath();
+    double len = 0;
+    for (std::size_t k = 1; k < path.getStateCount(); ++k)
+    {
+        const Eigen::Vector3d a = *path.getState(k - 1)->as<ob::ConstrainedStateSpace::StateType>();
+        const Eigen::Vector3d b = *path.getState(k)->as<ob::ConstrainedStateSpace::StateType>();
+        len += std::atan2(a.cross(b).norm(), a.dot(b));
+    }
+    const double gc = std::atan2(start.cross(goal).norm(), start.dot(goal));
+    EXPECT_GE(len, gc - 1e-9);
+    EXPECT_LE(len, gc + 3 * r);
+}
+
+TEST(ContinuationTextbook, RefusesOtherSpaces)
+{
+    auto rv = std::make_shared<ob::RealVectorStateSpace>(2);
+    rv->setBounds(-1, 1);
+    auto si = std::make_shared<ob::SpaceInformation>(rv);
+    EXPECT_THROW(ContinuationPlanner p(si), ompl::Exception);
+}
+
+// ----- the paper's queries ----------------------------------------------------------------------------------
+
+namespace
+{
+    problem::PlanResult planPaper(const std::string &name, const std::string &spec, double limit = 120.0)
+    {
+        ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+        problem::seedRandom(7);
+        problem::PlanningContext ctx(test::loadPaperProblem(name), spec);
+        return problem::solve(ctx, limit);
+    }
+}  // namespace
+
+class PaperQueries : public ::testing::TestWithParam<std::tuple<std::string, std::string>>
+{
+};
+
+TEST_P(PaperQueries, SolvedAndVerified)
+{
+    const auto &[name, spec] = GetParam();
+    const auto r = planPaper(name, spec);
+    EXPECT_TRUE(r.solved) << r.status << ": " << r.message;
+    EXPECT_TRUE(r.verified) << r.verification.describeViolation();
+    EXPECT_GT(r.verification.check.minMargin, 0);
+    EXPECT_EQ(r.verification.check.violations, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Robot1AndRobot2, PaperQueries,
+    ::testing::Values(std::make_tuple("robot1_qs_qg", "atlas-astar"), std::make_tuple("robot1_qs_qg", "atlas-gbf"),
+                      std::make_tuple("robot1_qs1_qg", "atlas-astar"), std::make_tuple("robot1_qs1_qg", "atlas-gbf"),
+                      std::make_tuple("robot1_qs2_qg", "atlas-astar"), std::make_tuple("robot1_qs2_qg", "atlas-gbf"),
+                      std::make_tuple("robot2_q1_q2", "atlas-astar"), std::make_tuple("robot2_q1_q2", "atlas-gbf"),
+                      std::make_tuple("robot2_q2_q3", "atlas-astar"), std::make_tuple("robot2_q2_q3", "atlas-gbf"),
+                      std::make_tuple("robot2_q2_q3_sigma_free", "atlas-gbf"),
+                      std::make_tuple("robot2_q2_q3_free", "atlas-gbf")),
+    [](const auto &info) {
+        std::string s = std::get<0>(info.param) + "_" + std::get<1>(info.param);
+        for (char &c : s)
+            if (!std::isalnum(static_cast<unsigned char>(c)))
+                c = '_';
+        return s;
+    });
+
+TEST(PaperNoPath, AStarProvesNoPathWhileTheDiscretizationBaselineIsVerified)
+{
+    const auto r = planPaper("robot1_nopath", "atlas-astar");
+    EXPECT_FALSE(r.solved);
+    EXPECT_EQ(r.status, "Infeasible") << r.message;
+    EXPECT_NE(r.message.find("no path at resolution"), std::string::npos);
+    // the discretisation baseline, as the paper criticises it: whatever it returns goes through the verifier
+    const auto p = planPaper("robot1_nopath", "rrtconnect:pointwise-naive", 5.0);
+    RecordProperty("pointwise_naive_status", p.status);
+    RecordProperty("pointwise_naive_verified", p.verified ? "true" : "false");
+    EXPECT_FALSE(p.verified);
+    if (p.solved)
+    {
+        EXPECT_GT(p.verification.check.violations, 0u);
+    }
+    const auto q = planPaper("robot1_nopath", "rrtconnect:pointwise", 5.0);
+    RecordProperty("pointwise_status", q.status);
+    EXPECT_FALSE(q.verified);
+}
+
+TEST(PaperMultiQuery, SecondQueryInsideTheAtlasNeedsNoNewCharts)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    auto pb = test::loadPaperProblem("robot1_qs_qg");
+    problem::PlanningContext ctx(pb, "atlas-astar");
+    auto r1 = problem::solve(ctx, 120);
+    ASSERT_TRUE(r1.verified);
+    const std::size_t charts = ctx.continuation()->chartCount();
+    // back from the goal to the start: every chart of that corridor exists already
+    ctx.setQuery(pb.goal, pb.start);
+    auto r2 = problem::solve(ctx, 120);
+    EXPECT_TRUE(r2.verified);
+    EXPECT_EQ(ctx.continuation()->chartCount(), charts) << r2.message;
+    EXPECT_NE(r2.message.find("(0 new)"), std::string::npos) << r2.message;
+}
