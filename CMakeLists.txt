@@ -57,12 +57,15 @@ add_library(cablenav_problem
   src/problem/Evaluate.cpp
   src/problem/SetupFactory.cpp
   src/problem/PathVerifier.cpp
-  src/problem/Planning.cpp)
+  src/problem/Planning.cpp
+  src/problem/Benchmark.cpp)
+target_compile_definitions(cablenav_problem PRIVATE CABLENAV_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cablenav_problem PUBLIC cablenav_planning PRIVATE Boost::program_options)
 add_library(cablenav::problem ALIAS cablenav_problem)
 
 set(CABLENAV_LIBRARIES cablenav_model cablenav_manifold cablenav_planning cablenav_problem)
 
+include(GNUInstallDirs)
 if(CABLENAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests/cpp)

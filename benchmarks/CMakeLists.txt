@@ -1,1 +1,3 @@
-
+add_executable(cablenav_benchmark cablenav_benchmark.cpp)
+target_link_libraries(cablenav_benchmark PRIVATE cablenav::problem)
+install(TARGETS cablenav_benchmark RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

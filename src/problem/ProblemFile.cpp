@@ -293,7 +293,7 @@ namespace cablenav::problem
         }
     }  // namespace
 
-    Problem parseProblem(std::istream &in, const std::string &file)
+    std::vector<std::pair<std::string, std::string>> readIni(std::istream &in, const std::string &file)
     {
         const std::string text = cleanText(in, file);
         std::istringstream clean(text);
@@ -307,15 +307,22 @@ namespace cablenav::problem
         {
             throw ProblemFileError(file, "", std::string("cannot parse: ") + e.what());
         }
+        std::vector<std::pair<std::string, std::string>> out;
+        for (const auto &o : parsed.options)
+            out.emplace_back(o.string_key, o.value.empty() ? std::string() : trim(o.value.front()));
+        return out;
+    }
 
+    Problem parseProblem(std::istream &in, const std::string &file)
+    {
+        const auto entries = readIni(in, file);
         Problem pb;
         pb.file = file;
         std::map<std::string, std::string> keys;
         const std::set<std::string> known(problemKeys().begin(), problemKeys().end());
-        for (const auto &o : parsed.options)
+        for (const auto &[fullKey, v] : entries)
         {
-            std::string k = o.string_key;
-            const std::string v = o.value.empty() ? std::string() : trim(o.value.front());
+            std::string k = fullKey;
             std::string section;
             const bool inProblem = k.rfind("problem.", 0) == 0;
             if (inProblem)
@@ -332,9 +339,10 @@ namespace cablenav::problem
             }
             else
             {
-                if (pb.sections.count(o.string_key))
-                    throw ProblemFileError(file, o.string_key, "given twice");
-                pb.sections[o.string_key] = v;
+                if (pb.sections.count(fullKey))
+                    throw ProblemFileError(file, fullKey, "given twice");
+                pb.sections[fullKey] = v;
+                pb.sectionList.emplace_back(fullKey, v);
             }
         }
         if (keys.empty())
@@ -454,6 +462,45 @@ namespace cablenav::problem
                     throw ProblemFileError(file, k, "expected a number >= 0, got \"" + r.str(k) + "\"");
                 (std::string(k) == "clearance.tension" ? pb.clearanceTension : pb.clearanceLength) = v;
             }
+        return pb;
+    }
+
+    Problem loadBenchmarkConfig(const std::string &path)
+    {
+        std::ifstream in(path);
+        if (!in)
+            throw ProblemFileError(path, "", "cannot open the file (expected a readable benchmark configuration)");
+        const auto entries = readIni(in, path);
+        std::string problemRef;
+        bool hasProblemKeys = false;
+        for (const auto &[k, v] : entries)
+        {
+            if (k == "benchmark.problem")
+                problemRef = v;
+            else if (k.rfind("problem.", 0) == 0 || k.find('.') == std::string::npos)
+                hasProblemKeys = true;
+        }
+        if (problemRef.empty())
+            return loadProblem(path);
+        if (hasProblemKeys)
+            throw ProblemFileError(path, "benchmark.problem", "give either a [problem] section or benchmark.problem, not both");
+        // the problem file, relative to the configuration's folder
+        std::string ref = problemRef;
+        if (!ref.empty() && ref.front() != '/')
+        {
+            const auto slash = path.find_last_of('/');
+            if (slash != std::string::npos)
+                ref = path.substr(0, slash + 1) + ref;
+        }
+        std::ifstream pin(ref);
+        if (!pin)
+            throw ProblemFileError(path, "benchmark.problem", "cannot open the problem file \"" + ref + "\"");
+        Problem pb = parseProblem(pin, ref);
+        for (const auto &[k, v] : entries)
+        {
+            pb.sections[k] = v;
+            pb.sectionList.emplace_back(k, v);
+        }
         return pb;
     }
 

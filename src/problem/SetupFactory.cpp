@@ -330,46 +330,9 @@ namespace cablenav::problem
     PlanningContext::PlanningContext(const Problem &problem, const std::string &spec, const ParamMap &params)
       : problem_(problem), spec_(spec)
     {
-        // --- planner and space names
-        const auto colon = spec.find(':');
-        if (spec == "atlas-astar" || spec == "atlas-gbf")
-        {
-            plannerName_ = spec;
-            spaceKind_ = SpaceKind::Atlas;
-        }
-        else
-        {
-            plannerName_ = spec.substr(0, colon);
-            const std::string space = colon == std::string::npos ? "atlas" : spec.substr(colon + 1);
-            if (plannerName_ == "atlas-astar" || plannerName_ == "atlas-gbf")
-            {
-                if (space != "atlas")
-                    throw InputError("planner \"" + spec + "\": the continuation planner runs on the atlas space only");
-            }
-            else if (plannerAllocators().count(plannerName_) == 0)
-                throw InputError("unknown planner \"" + plannerName_ + "\" in \"" + spec +
-                                 "\": expected atlas-astar, atlas-gbf or one of " + joinKeys(plannerAllocators()) +
-                                 " followed by :space");
-            const auto it = spaceKinds().find(space);
-            if (it == spaceKinds().end())
-                throw InputError("unknown space \"" + space + "\" in \"" + spec + "\": expected one of " +
-                                 joinKeys(spaceKinds()));
-            spaceKind_ = it->second;
-        }
+        parseSpec(spec, plannerName_, spaceKind_);
 
-        // --- parameters: [space] section, then [planner] keys for this planner, then explicit ones
-        ParamMap all;
-        for (const auto &kv : problem.sections)
-        {
-            if (kv.first.rfind("space.", 0) == 0)
-                all[kv.first.substr(6)] = kv.second;
-            for (const std::string &prefix : {plannerName_ + ".", spec + "."})
-                if (kv.first.rfind("planner." + prefix, 0) == 0)
-                    all[kv.first.substr(8 + prefix.size())] = kv.second;
-        }
-        for (const auto &kv : params)
-            all[kv.first] = kv.second;
-
+        ParamMap all = gatherParams(problem, plannerName_, spec, params);
         double positionScale = defaultPositionScale(problem);
         if (all.count("position_scale"))
             positionScale = toNumber("position_scale", all["position_scale"]);
@@ -455,9 +418,67 @@ namespace cablenav::problem
             si->setMotionValidator(std::make_shared<PoseSpaceMotionValidator>(si, *this));
 
         installQuery();
-        setup_->setPlanner(allocatePlanner(si));
-        // remaining parameters belong to the planner
-        auto planner = setup_->getPlanner();
+        setup_->setPlanner(allocatePlanner(si, plannerName_));
+        configurePlanner(setup_->getPlanner(), spec, all);
+        // the space's setup registers its default projections: ours replaces them before the planner's setup
+        si->setup();
+        space_->registerDefaultProjection(std::make_shared<MotionCoordinateProjection>(space_.get(), *this));
+        setup_->setup();
+    }
+
+    void PlanningContext::parseSpec(const std::string &spec, std::string &plannerName, SpaceKind &spaceKind)
+    {
+        const auto colon = spec.find(':');
+        if (spec == "atlas-astar" || spec == "atlas-gbf")
+        {
+            plannerName = spec;
+            spaceKind = SpaceKind::Atlas;
+        }
+        else
+        {
+            plannerName = spec.substr(0, colon);
+            const std::string space = colon == std::string::npos ? "atlas" : spec.substr(colon + 1);
+            if (plannerName == "atlas-astar" || plannerName == "atlas-gbf")
+            {
+                if (space != "atlas")
+                    throw InputError("planner \"" + spec + "\": the continuation planner runs on the atlas space only");
+            }
+            else if (plannerAllocators().count(plannerName) == 0)
+                throw InputError("unknown planner \"" + plannerName + "\" in \"" + spec +
+                                 "\": expected atlas-astar, atlas-gbf or one of " + joinKeys(plannerAllocators()) +
+                                 " followed by :space");
+            const auto it = spaceKinds().find(space);
+            if (it == spaceKinds().end())
+                throw InputError("unknown space \"" + space + "\" in \"" + spec + "\": expected one of " +
+                                 joinKeys(spaceKinds()));
+            spaceKind = it->second;
+        }
+
+    }
+
+    ParamMap PlanningContext::gatherParams(const Problem &problem, const std::string &plannerName,
+                                           const std::string &spec, const ParamMap &params)
+    {
+        // [space] section, then [planner] keys for this planner, then explicit ones
+        ParamMap all;
+        for (const auto &kv : problem.sections)
+        {
+            if (kv.first.rfind("space.", 0) == 0)
+                all[kv.first.substr(6)] = kv.second;
+            for (const std::string &prefix : {plannerName + ".", spec + "."})
+                if (kv.first.rfind("planner." + prefix, 0) == 0)
+                    all[kv.first.substr(8 + prefix.size())] = kv.second;
+        }
+        for (const auto &kv : params)
+            all[kv.first] = kv.second;
+
+        return all;
+    }
+
+    void PlanningContext::configurePlanner(const ob::PlannerPtr &planner, const std::string &spec, const ParamMap &all) const
+    {
+        planner->setName(spec);
+        // the parameters that are not the space's belong to the planner
         for (const auto &kv : all)
         {
             static const std::vector<std::string> spaceKeys{"rho", "epsilon", "alpha", "exploration", "delta", "lambda",
@@ -480,10 +501,19 @@ namespace cablenav::problem
             if (!planner->params().setParam(kv.first, kv.second))
                 throw InputError("parameter \"" + kv.first + "\" of " + spec + ": cannot set it to \"" + kv.second + "\"");
         }
-        // the space's setup registers its default projections: ours replaces them before the planner's setup
-        si->setup();
-        space_->registerDefaultProjection(std::make_shared<MotionCoordinateProjection>(space_.get(), *this));
-        setup_->setup();
+    }
+
+    ob::PlannerPtr PlanningContext::makePlanner(const std::string &spec, const ParamMap &params) const
+    {
+        std::string name;
+        SpaceKind kind;
+        parseSpec(spec, name, kind);
+        if (kind != spaceKind_)
+            throw InputError("planner \"" + spec + "\" runs on the " + toString(kind) + " space, this context is " +
+                             toString(spaceKind_));
+        auto planner = allocatePlanner(setup_->getSpaceInformation(), name);
+        configurePlanner(planner, spec, gatherParams(problem_, name, spec, params));
+        return planner;
     }
 
     void PlanningContext::prepareQuery(const Pose &start, const Pose &goal)
@@ -645,12 +675,12 @@ namespace cablenav::problem
             atlas->setSeparated(toBool("separated", all.at("separated")));
     }
 
-    ob::PlannerPtr PlanningContext::allocatePlanner(const ob::SpaceInformationPtr &si) const
+    ob::PlannerPtr PlanningContext::allocatePlanner(const ob::SpaceInformationPtr &si, const std::string &plannerName) const
     {
-        if (plannerName_ == "atlas-astar" || plannerName_ == "atlas-gbf")
+        if (plannerName == "atlas-astar" || plannerName == "atlas-gbf")
         {
             auto p = std::make_shared<planning::ContinuationPlanner>(si);
-            p->setStrategy(plannerName_ == "atlas-astar" ? planning::ContinuationPlanner::Strategy::AStar
+            p->setStrategy(plannerName == "atlas-astar" ? planning::ContinuationPlanner::Strategy::AStar
                                                          : planning::ContinuationPlanner::Strategy::GreedyBestFirst);
             p->setPeriodicCoordinates(motion_.periodicCoordinates());
             const unsigned int m = motion_.dimension();
@@ -661,7 +691,7 @@ namespace cablenav::problem
             });
             return p;
         }
-        return plannerAllocators().at(plannerName_)(si);
+        return plannerAllocators().at(plannerName)(si);
     }
 
     Eigen::VectorXd PlanningContext::motionCoordinates(const ob::State *s) const

@@ -67,6 +67,8 @@ namespace cablenav::problem
         double clearanceLength = -1;      ///< length unit; < 0: the manifold layer's default
         /// keys of the other sections ([space], [planner], [benchmark], ...) as "section.key" -> value
         std::map<std::string, std::string> sections;
+        /// the same keys in the order of the file (the [planner] section lists planners in order)
+        std::vector<std::pair<std::string, std::string>> sectionList;
         /// every [problem] key as given in the file (after comment stripping)
         std::map<std::string, std::string> keys;
 
@@ -79,6 +81,13 @@ namespace cablenav::problem
 
     /// \brief Parse problem text; \p name stands for the file name in error messages.
     Problem parseProblem(std::istream &in, const std::string &name);
+
+    /// \brief Read a benchmark configuration: a problem file with [benchmark] and [planner] sections, or a file whose
+    /// [benchmark] section names the problem file (benchmark.problem = path, relative to the configuration).
+    Problem loadBenchmarkConfig(const std::string &path);
+
+    /// \brief All "section.key" = value entries of an INI text in file order (comments stripped).
+    std::vector<std::pair<std::string, std::string>> readIni(std::istream &in, const std::string &name);
 
     /// \brief The keys recognised in [problem] (for documentation and error messages).
     const std::vector<std::string> &problemKeys();

@@ -123,6 +123,13 @@ namespace cablenav::problem
         /// clears the planner's query only, so that an atlas built by earlier queries is reused.
         void setQuery(const Pose &start, const Pose &goal);
 
+        /// \brief Another planner on this context's space (for benchmarks): \p spec must name the same space;
+        /// its [planner] parameters and \p params are applied; its name is set to \p spec.
+        ompl::base::PlannerPtr makePlanner(const std::string &spec, const ParamMap &params = {}) const;
+
+        /// \brief Split "planner:space" (or atlas-astar / atlas-gbf); throws InputError on unknown names.
+        static void parseSpec(const std::string &spec, std::string &plannerName, SpaceKind &spaceKind);
+
         /// \brief The continuation planner of this context (atlas-astar / atlas-gbf), or null.
         const planning::ContinuationPlanner *continuation() const;
 
@@ -130,7 +137,10 @@ namespace cablenav::problem
         void applyParams(const ParamMap &params);
         void prepareQuery(const Pose &start, const Pose &goal);
         void installQuery();
-        ompl::base::PlannerPtr allocatePlanner(const ompl::base::SpaceInformationPtr &si) const;
+        ompl::base::PlannerPtr allocatePlanner(const ompl::base::SpaceInformationPtr &si, const std::string &plannerName) const;
+        static ParamMap gatherParams(const Problem &problem, const std::string &plannerName, const std::string &spec,
+                                     const ParamMap &params);
+        void configurePlanner(const ompl::base::PlannerPtr &planner, const std::string &spec, const ParamMap &all) const;
 
         Problem problem_;
         std::string spec_, plannerName_;
