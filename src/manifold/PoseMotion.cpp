@@ -110,8 +110,9 @@ namespace cablenav::manifold
             }
             else if (length > 0)
             {
-                model::computeFeasibilityDerivatives(*model_, d);
-                const Margins rate = (d.Dq_margins * dq).cwiseProduct(inverseRange_);
+                Margins rate;
+                model::computeMarginRate(*model_, d, dq, rate);
+                rate = rate.cwiseProduct(inverseRange_);
                 const Margins mu = (d.margins - required_).cwiseProduct(inverseRange_);
                 for (int k = 0; k < 24; ++k)
                     if (rate[k] < 0)

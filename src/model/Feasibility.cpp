@@ -43,14 +43,14 @@ namespace cablenav::model
         data.margins.segment<6>(0) = data.l - lim.lengthLo;
         data.margins.segment<6>(6) = lim.lengthHi - data.l;
 
+        // one LU, of J with its moment rows divided by the characteristic length L (Js = S J): its condition
+        // estimate is meaningful across units, and J⁻¹ = Js⁻¹ S, det J = det Js · L³
+        const double L = model.characteristicLength();
         Mat6 Js = data.J;
-        Js.bottomRows<3>() /= model.characteristicLength();
-        data.lu.compute(data.J);
-        data.detJ = data.lu.determinant();
-        {
-            Eigen::PartialPivLU<Mat6> lus(Js);
-            data.rcondJ = lus.rcond();
-        }
+        Js.bottomRows<3>() /= L;
+        data.lu.compute(Js);
+        data.rcondJ = data.lu.rcond();
+        data.detJ = data.lu.determinant() * L * L * L;
         data.singular = !(data.rcondJ >= magic::singularRcond) || !data.l.allFinite() || data.l.minCoeff() <= 0;
         if (data.singular)
         {
@@ -67,6 +67,7 @@ namespace cablenav::model
         else
         {
             data.Jinv = data.lu.inverse();
+            data.Jinv.rightCols<3>() /= L;
             data.f0 = data.Jinv * data.w0;
             const Mat6 JE = data.Jinv * data.Einv;
             for (int i = 0; i < 6; ++i)
@@ -80,23 +81,64 @@ namespace cablenav::model
         data.feasible = !data.singular && data.minMargin > 0;
     }
 
+    namespace
+    {
+        /// derivatives of l, f0 and v along one direction of the pose, given the derivatives of the cable vectors
+        /// (Dd) and of the load point (Dc) along it
+        void directional(const HexapodModel &model, const HexapodData &data, const Mat6 &T, const Mat6 &JinvEinv,
+                         const Mat36 &Dd, const Vec3 &Dc, Vec6 &Dl, Vec6 &Df0, Vec6 &Dv)
+        {
+            const auto &a = model.base();
+            const Vec3 f3 = model.load().center.head<3>();
+            const double einvFactor = model.contact() ? 2.0 : 1.0;
+            Mat6 DJ;
+            for (int i = 0; i < 6; ++i)
+            {
+                const Vec3 ui = data.u.col(i);
+                const Vec3 ddi = Dd.col(i);
+                Dl[i] = ui.dot(ddi);
+                const Vec3 Du = (ddi - ui * ui.dot(ddi)) / data.l[i];
+                DJ.block<3, 1>(0, i) = Du;
+                DJ.block<3, 1>(3, i) = a[i].cross(Du);
+            }
+            Vec6 Dw0 = Vec6::Zero();
+            Dw0.tail<3>() = Dc.cross(f3);
+            // DT = [0 0; [Dc]x 0]: DT E3⁻¹ Tᵀ has only its lower three rows
+            Mat6 TE = Mat6::Zero();
+            TE.bottomRows<3>().noalias() = skew(Dc) * (model.loadShapeInverse().topRows<3>() * T.transpose());
+            const Mat6 DEinv = einvFactor * (TE + TE.transpose());
+
+            const Mat6 DJinv = -data.Jinv * DJ * data.Jinv;
+            Df0.noalias() = data.Jinv * (Dw0 - DJ * data.f0);
+            const Mat6 JD = data.Jinv * DEinv;
+            for (int i = 0; i < 6; ++i)
+            {
+                const double DV = 2.0 * DJinv.row(i).dot(JinvEinv.row(i)) + JD.row(i).dot(data.Jinv.row(i));
+                Dv[i] = data.v[i] > 0 ? DV / (2.0 * data.v[i]) : 0.0;
+            }
+        }
+
+        void marginsFrom(const Vec6 &Dl, const Vec6 &Df0, const Vec6 &Dv, Margins &Dm)
+        {
+            Dm.segment<6>(0) = Dl;
+            Dm.segment<6>(6) = -Dl;
+            Dm.segment<6>(12) = Df0 - Dv;
+            Dm.segment<6>(18) = -Df0 - Dv;
+        }
+    }  // namespace
+
     void computeFeasibilityDerivatives(const HexapodModel &model, HexapodData &data)
     {
-        const auto &a = model.base();
         const auto &b = model.platform();
         const Vec3 &g = model.loadPoint();
-        const Vec3 f3 = model.load().center.head<3>();
         Mat6 T = Mat6::Identity();
         T.block<3, 3>(3, 0) = skew(data.c);
-        const Mat6 &E3inv = model.loadShapeInverse();
-        const double einvFactor = model.contact() ? 2.0 : 1.0;
         const Mat6 JinvEinv = data.Jinv * data.Einv;
-
+        Mat36 Dd;
+        Vec3 Dc;
+        Vec6 Dl, Df0, Dv;
         for (int k = 0; k < 6; ++k)
         {
-            // derivatives of d_i and c along pose coordinate k
-            Mat36 Dd;
-            Vec3 Dc;
             if (k < 3)
             {
                 Dd.setZero();
@@ -110,36 +152,32 @@ namespace cablenav::model
                     Dd.col(i) = DR * b[i];
                 Dc = DR * g;
             }
-            Mat6 DJ;
-            for (int i = 0; i < 6; ++i)
-            {
-                const Vec3 ui = data.u.col(i);
-                const Vec3 ddi = Dd.col(i);
-                data.Dq_l(i, k) = ui.dot(ddi);
-                const Vec3 Du = (ddi - ui * ui.dot(ddi)) / data.l[i];
-                DJ.block<3, 1>(0, i) = Du;
-                DJ.block<3, 1>(3, i) = a[i].cross(Du);
-            }
-            Vec6 Dw0 = Vec6::Zero();
-            Dw0.tail<3>() = Dc.cross(f3);
-            Mat6 DT = Mat6::Zero();
-            DT.block<3, 3>(3, 0) = skew(Dc);
-            const Mat6 TE = DT * E3inv * T.transpose();
-            const Mat6 DEinv = einvFactor * (TE + TE.transpose());
-
-            const Mat6 DJinv = -data.Jinv * DJ * data.Jinv;
-            data.Dq_f0.col(k) = data.Jinv * (Dw0 - DJ * data.f0);
-            const Mat6 JD = data.Jinv * DEinv;
-            for (int i = 0; i < 6; ++i)
-            {
-                const double DV = 2.0 * DJinv.row(i).dot(JinvEinv.row(i)) + JD.row(i).dot(data.Jinv.row(i));
-                data.Dq_v(i, k) = data.v[i] > 0 ? DV / (2.0 * data.v[i]) : 0.0;
-            }
+            directional(model, data, T, JinvEinv, Dd, Dc, Dl, Df0, Dv);
+            data.Dq_l.col(k) = Dl;
+            data.Dq_f0.col(k) = Df0;
+            data.Dq_v.col(k) = Dv;
         }
         data.Dq_margins.middleRows<6>(0) = data.Dq_l;
         data.Dq_margins.middleRows<6>(6) = -data.Dq_l;
         data.Dq_margins.middleRows<6>(12) = data.Dq_f0 - data.Dq_v;
         data.Dq_margins.middleRows<6>(18) = -data.Dq_f0 - data.Dq_v;
+    }
+
+    void computeMarginRate(const HexapodModel &model, const HexapodData &data, const Pose &dq, Margins &rate)
+    {
+        const auto &b = model.platform();
+        Mat6 T = Mat6::Identity();
+        T.block<3, 3>(3, 0) = skew(data.c);
+        const Mat6 JinvEinv = data.Jinv * data.Einv;
+        const Mat3 DR = dq[3] * data.D_R[0] + dq[4] * data.D_R[1] + dq[5] * data.D_R[2];
+        const Vec3 dp = dq.head<3>();
+        Mat36 Dd;
+        for (int i = 0; i < 6; ++i)
+            Dd.col(i) = dp + DR * b[i];
+        const Vec3 Dc = dp + DR * model.loadPoint();
+        Vec6 Dl, Df0, Dv;
+        directional(model, data, T, JinvEinv, Dd, Dc, Dl, Df0, Dv);
+        marginsFrom(Dl, Df0, Dv, rate);
     }
 
     const char *marginName(int k)

@@ -284,3 +284,25 @@ TEST(PaperFacts, Robot2SphereQueriesFeasibleAndLambdaInterpolationLeaves)
     EXPECT_GT(firstInfeasible, 0);
     EXPECT_LE(firstInfeasible, 10);
 }
+
+TEST(Feasibility, MarginRateIsTheDirectionalDerivative)
+{
+    const HexapodModel m = generalHexapod();
+    std::mt19937 rng(9);
+    std::normal_distribution<double> g;
+    HexapodData d;
+    const Pose centre = (Pose() << 10, -20, 400, 0.3, 0.4, -0.2).finished();
+    for (int t = 0; t < 20; ++t)
+    {
+        const Pose q = test::randomPoseNear(rng, centre, 80, 0.5);
+        Pose dq;
+        for (int j = 0; j < 6; ++j)
+            dq[j] = g(rng) * (j < 3 ? 10.0 : 0.1);
+        computeFeasibility(m, q, d);
+        computeFeasibilityDerivatives(m, d);
+        Margins rate;
+        computeMarginRate(m, d, dq, rate);
+        const Margins full = d.Dq_margins * dq;
+        EXPECT_NEAR((rate - full).norm(), 0, 1e-9 * (1 + full.norm()));
+    }
+}

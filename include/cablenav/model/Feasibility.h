@@ -29,7 +29,7 @@ namespace cablenav::model
         double detJ = 0;           ///< det J (user units)
         double rcondJ = 0;         ///< reciprocal condition estimate of J with moment rows scaled
         bool singular = true;      ///< rcondJ < magic::singularRcond
-        Eigen::PartialPivLU<Mat6> lu;
+        Eigen::PartialPivLU<Mat6> lu;  ///< of J with its moment rows divided by the characteristic length
         Vec3 c;                    ///< load point in F1, p + R g
         Vec6 w0;                   ///< wrench ellipsoid centre in F1 (Eq. 20; plus contact, Eq. 22)
         Mat6 Einv;                 ///< inverse shape in F1 (Eq. 21; Minkowski bound, Eq. 23)
@@ -59,6 +59,10 @@ namespace cablenav::model
     /// \brief After computeFeasibility at the same q: analytic derivatives Dq_l, Dq_f0, Dq_v, Dq_margins.
     /// Not meaningful when data.singular.
     void computeFeasibilityDerivatives(const HexapodModel &model, HexapodData &data);
+
+    /// \brief After computeFeasibility: the rate of change of the margins along the pose direction dq
+    /// (= Dq_margins · dq, at a sixth of the cost). Not meaningful when data.singular.
+    void computeMarginRate(const HexapodModel &model, const HexapodData &data, const Pose &dq, Margins &rate);
 
     /// \brief Name of margin k (0..23), e.g. "fmin3 - f_lo" (1-based cable numbers).
     const char *marginName(int k);
