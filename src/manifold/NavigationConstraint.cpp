@@ -81,6 +81,20 @@ namespace cablenav::manifold
         return "";
     }
 
+    bool NavigationConstraint::project(Eigen::Ref<Eigen::VectorXd> x) const
+    {
+        const unsigned int m = motion_.dimension();
+        if (!x.head(m).allFinite())
+            return false;
+        model::HexapodData d;
+        model::computeFeasibility(*model_, motion_.pose(x.head(m)), d);
+        if (!d.feasible)
+            return false;
+        const Eigen::VectorXd y = x.head(m);
+        lift(y, x);
+        return true;
+    }
+
     void NavigationConstraint::ambientBounds(double positionBound, Eigen::VectorXd &lo, Eigen::VectorXd &hi) const
     {
         const unsigned int n = getAmbientDimension(), m = motion_.dimension();

@@ -78,6 +78,13 @@ namespace cablenav::manifold
         /// \brief Lift a pose: y = motion().coordinates(q).
         Eigen::VectorXd liftPose(const Pose &q) const;
 
+        /// \brief Projection onto M⁺ in closed form: keep the motion coordinates y and lift them (every auxiliary
+        /// variable is a function of the pose on M⁺). Exact, and a hundred times cheaper than OMPL's generic Newton
+        /// projection (measured in benchmarks/bench_constraint). Fails (returns false) when the pose of y is not
+        /// wrench-feasible: there is no point of M⁺ with that pose.
+        bool project(Eigen::Ref<Eigen::VectorXd> x) const override;
+        using ompl::base::Constraint::project;
+
         /// \brief Signs of the positive branch M⁺ (barrier variables and v_ii positive).
         virtual bool inPositiveBranch(const Eigen::Ref<const Eigen::VectorXd> &x) const = 0;
 
