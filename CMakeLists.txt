@@ -79,12 +79,15 @@ endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+foreach(t model manifold planning problem ompl)
+  set_target_properties(cablenav_${t} PROPERTIES EXPORT_NAME ${t})
+endforeach()
 install(TARGETS ${CABLENAV_LIBRARIES} cablenav_ompl EXPORT cablenavTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/cablenav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT cablenavTargets NAMESPACE cablenav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cablenav)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/cablenavConfig.cmake.in
-  "@PACKAGE_INIT@\ninclude(CMakeFindDependencyMacro)\nfind_dependency(Eigen3)\ninclude(\"\${CMAKE_CURRENT_LIST_DIR}/cablenavTargets.cmake\")\n")
+  "@PACKAGE_INIT@\ninclude(CMakeFindDependencyMacro)\nfind_dependency(Eigen3)\nfind_dependency(Boost COMPONENTS program_options)\ninclude(\"\${CMAKE_CURRENT_LIST_DIR}/cablenavTargets.cmake\")\n")
 configure_package_config_file(${CMAKE_CURRENT_BINARY_DIR}/cablenavConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/cablenavConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cablenav)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cablenavConfigVersion.cmake COMPATIBILITY SameMajorVersion)
