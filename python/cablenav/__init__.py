@@ -6,7 +6,12 @@ friendly front ends:
 - :func:`load_problem` reads a problem file (OMPL.app-style INI) into a :class:`Problem`;
 - :func:`evaluate` runs the closed-form wrench-feasibility test (navigation-manifold.md §3) on N poses, the
   loop in C++, and returns an :class:`Evaluation` of numpy arrays;
-- :func:`margin_names` names the 24 margin columns.
+- :func:`margin_names` names the 24 margin columns;
+- :func:`plan` plans a problem's query with any planner (the continuation planner ``atlas-astar`` /
+  ``atlas-gbf`` or an OMPL planner on a space, ``rrtconnect:atlas``, ...) and verifies the path;
+  :class:`Planner` keeps the atlas across queries; :func:`verify_path` checks any path of poses;
+- :class:`Constraint` is the navigation constraint F(x) = 0 (numpy in and out); the optional module
+  :mod:`cablenav.ompl_interop` wraps it as an ``ompl.base.Constraint`` for the official ``ompl`` bindings.
 
 Bad input raises :class:`InputError` (a ``ValueError``) or its subclass :class:`ProblemFileError`, whose
 message names the file, the key and the expected form.
@@ -20,12 +25,15 @@ import numpy as np
 
 from . import _core
 from ._core import (
+    MOTION_RESOLUTION,
+    OUTPUT_STEP,
     Evaluation,
     HexapodModel,
     InputError,
     Problem,
     ProblemFileError,
     SphereTask,
+    get_log_level,
     load_problem,
     margin_names,
     parse_problem,
@@ -35,22 +43,47 @@ from ._core import (
     wrap_angle,
 )
 from ._version import __version__
+from .planning import (
+    Atlas,
+    Constraint,
+    Planner,
+    PlanResult,
+    Verification,
+    plan,
+    planner_names,
+    set_log_level,
+    space_names,
+    verify_path,
+)
 
 __all__ = [
+    "MOTION_RESOLUTION",
+    "OUTPUT_STEP",
+    "Atlas",
+    "Constraint",
     "Evaluation",
     "HexapodModel",
     "InputError",
+    "PlanResult",
+    "Planner",
     "Problem",
     "ProblemFileError",
     "SphereTask",
+    "Verification",
     "__version__",
     "evaluate",
+    "get_log_level",
     "load_problem",
     "margin_names",
     "parse_problem",
+    "plan",
+    "planner_names",
     "pose_coordinate_names",
     "problem_keys",
     "rotation",
+    "set_log_level",
+    "space_names",
+    "verify_path",
     "wrap_angle",
 ]
 

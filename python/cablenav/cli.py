@@ -2,7 +2,7 @@
 
 One subcommand per task, each registered by an ``add_<name>(subparsers)`` function listed in ``COMMANDS``:
 it builds its sub-parser and sets ``run`` to the function that carries it out and returns the exit code.
-(Later: plan, verify, plot, bench, report.)
+Subcommands: evaluate, slice, plan, verify, plot.
 
 Every bad input — a missing file, a bad key in a problem file, a malformed CSV, a wrong option — ends the
 program with exactly one line ``cablenav: error: <message>`` on stderr and exit code 2; never a traceback.
@@ -11,6 +11,7 @@ program with exactly one line ``cablenav: error: <message>`` on stderr and exit 
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import sys
@@ -270,10 +271,351 @@ def run_slice(args) -> int:
     return 0
 
 
+# --------------------------------------------------------------------------------------------------- plan
+
+EXIT_NOT_SOLVED = 1
+
+
+def _json_value(v):
+    """JSON-safe: non-finite floats -> None, numpy scalars and arrays -> Python values."""
+    if isinstance(v, dict):
+        return {str(k): _json_value(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_json_value(x) for x in v]
+    if isinstance(v, np.ndarray):
+        return _json_value(v.tolist())
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    if isinstance(v, (int, np.integer)):
+        return int(v)
+    if isinstance(v, (float, np.floating)):
+        f = float(v)
+        return f if math.isfinite(f) else None
+    return v
+
+
+def print_json(obj) -> None:
+    """One JSON object on one line of stdout (valid JSON: NaN and infinities become null)."""
+    sys.stdout.write(json.dumps(_json_value(obj), allow_nan=False) + "\n")
+    sys.stdout.flush()
+
+
+def _positive_float(text: str) -> float:
+    v = _finite_float(text)
+    if not v > 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+    return v
+
+
+def _seed_value(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer in [0, 2^32), got {text!r}") from None
+    if not 0 <= v < 2**32:
+        raise argparse.ArgumentTypeError(f"expected an integer in [0, 2^32), got {text!r}")
+    return v
+
+
+def _param(text: str):
+    name, sep, value = text.partition("=")
+    name, value = name.strip(), value.strip()
+    if not sep or not name or not value:
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
+    return name, value
+
+
+def _prepare_output(path: Optional[str], ext: Sequence[str], what: str) -> None:
+    """Check an output file name and create its directory before the work starts."""
+    if path is None:
+        return
+    if os.path.splitext(path)[1].lower() not in ext:
+        raise CliError(f"{what}: expected a file name ending in {' or '.join(ext)}, got {path!r}")
+    if os.path.isdir(path):
+        raise CliError(f"{what}: {path} is a directory")
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+
+
+ATLAS_FORMAT = (
+    "ATLAS.csv (--atlas-output): one chart per line after the header "
+    "id,x,y,z,phi,theta,sigma,radius,open,frontier,edges,polygon: the chart id (0-based, the ids edges refer to), "
+    "its centre as a pose (angles wrapped to [-pi, pi)), its radius (ambient units: rad, or length / position "
+    "scale), open and frontier (1 or 0; a frontier chart has an invalid centre or failed motion from its parent "
+    "and is never expanded; an open one still has polytope vertices outside its ball), edges (space-separated "
+    "ids of its atlas-graph neighbours) and, for 2-D motions, polygon: the vertices of its polytope as "
+    "'a1 b1;a2 b2;...' in the two motion coordinates (the slice's free pose coordinates in problem units / rad, "
+    "or alpha1 alpha2 of the sphere task, rad), counterclockwise, contiguous around the centre "
+    "(they may reach past +-pi); empty for other motions. Numbers at full precision."
+)
+
+
+def add_plan(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "plan",
+        help="plan the problem's query with one planner and verify the path",
+        description="Plan from the problem's start to its goal with a planner (the continuation planner "
+        "atlas-astar / atlas-gbf, or an OMPL planner on a space, e.g. rrtconnect:atlas), in C++, then verify the "
+        "densified path with the closed-form margins along every straight pose segment. Prints one JSON object "
+        "on stdout: planner, problem, status, solved, verified, message, time, states, charts, length, "
+        "min_margin, min_margin_name, min_tension_margin, violations, samples, first_violation, path_file, "
+        "path_poses, atlas_file, seed, time_limit (NaN / infinite numbers as null). Exit 0 when solved and "
+        "verified, 1 when not solved or not verified, 2 on bad input.",
+        epilog="PATH.csv (--output): the header x,y,z,phi,theta,sigma, then one pose per line at full precision, "
+        "angles wrapped to [-pi, pi); consecutive poses are at most 0.01 ambient units apart (the path the "
+        "verifier checked). Written only when a path was found (verified or not). " + ATLAS_FORMAT + " "
+        "Parameters (--param, repeatable): space parameters rho, epsilon, alpha, exploration, delta, lambda, "
+        "max_charts_per_extension, separated, backoff, position_scale, position_bound, motion_resolution, and "
+        "planner parameters by their OMPL names (range, ...; atlas-astar / atlas-gbf: radius, epsilon, alpha, "
+        "beta, max_charts, smoothing); they override the problem file's [space] and [planner] sections.",
+    )
+    p.add_argument("problem", metavar="PROBLEM.cfg", help="problem file")
+    p.add_argument(
+        "--planner",
+        "-p",
+        default="rrtconnect:atlas",
+        metavar="SPEC",
+        help="planner:space or atlas-astar / atlas-gbf (default rrtconnect:atlas)",
+    )
+    p.add_argument("--time-limit", "-t", type=_positive_float, default=30.0, metavar="S", help="seconds (default 30)")
+    p.add_argument("--seed", type=_seed_value, metavar="N", help="seed OMPL's random numbers (deterministic runs)")
+    p.add_argument("--output", "-o", metavar="PATH.csv", help="write the path here")
+    p.add_argument(
+        "--param", type=_param, action="append", default=[], metavar="NAME=VALUE", help="a space or planner parameter"
+    )
+    p.add_argument("--atlas-output", metavar="ATLAS.csv", help="write the atlas (continuation planners only)")
+    p.add_argument("--verbose", "-v", action="store_true", help="OMPL's INFO messages (on stderr, as all of OMPL's)")
+    p.set_defaults(run=run_plan)
+    return p
+
+
+def run_plan(args) -> int:
+    from . import planning
+
+    if args.verbose:
+        _core.set_log_level("info")
+    params = {}
+    for name, value in args.param:
+        if name in params:
+            raise CliError(f"plan: --param: {name} given twice")
+        params[name] = value
+    _prepare_output(args.output, (".csv",), "plan: --output")
+    _prepare_output(args.atlas_output, (".csv",), "plan: --atlas-output")
+    problem = _core.load_problem(args.problem)
+    if args.seed is not None:
+        _core.seed_random(args.seed)
+    ctx = _core.PlanningContext(problem, args.planner, params)
+    if args.atlas_output is not None and not ctx.has_continuation:
+        raise CliError(
+            f"plan: --atlas-output: only the continuation planner (atlas-astar, atlas-gbf) builds an atlas to "
+            f"write, got {args.planner!r}"
+        )
+    sys.stderr.write(f"plan: {args.planner} on {problem.name}, time limit {args.time_limit:g} s\n")
+    sys.stderr.flush()
+    r = _core.solve(ctx, args.time_limit)
+    res = planning._plan_result(problem, r, ctx.chart_count if ctx.has_continuation else None)
+
+    path_file = None
+    if args.output is not None and res.solved and len(res.path):
+        _core.write_path_csv(args.output, np.ascontiguousarray(res.path))
+        path_file = args.output
+    if args.atlas_output is not None:
+        planning.write_atlas_csv(args.atlas_output, planning.Atlas.from_context(problem, ctx))
+    out = {"problem": problem.name, **res.as_dict()}
+    out.update(
+        path_file=path_file,
+        path_poses=int(len(res.path)),
+        atlas_file=args.atlas_output,
+        seed=args.seed,
+        time_limit=args.time_limit,
+    )
+    print_json(out)
+    return 0 if (res.solved and res.verified) else EXIT_NOT_SOLVED
+
+
+# ------------------------------------------------------------------------------------------------- verify
+
+
+def add_verify(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "verify",
+        help="verify a path of poses with the closed-form margins",
+        description="Check every straight pose segment between consecutive poses of a path (phi and sigma the "
+        "short way round) with the closed-form wrench-feasibility margins, with adaptive steps of at most "
+        "--resolution ambient units, counting every infeasible sample. Prints one JSON object on stdout: "
+        "problem, path_file, verified (= feasible), poses, samples, violations, min_margin, min_margin_name, "
+        "min_margin_at (path parameter: segment index + t), min_margin_segment, min_margin_t, min_margin_pose, "
+        "min_tension_margin, first_violation (a description, or null), first_violation_at, first_violation_pose, "
+        "length (the problem's cost metric), motion_residual (largest distance of a pose from the motion "
+        "constraint), resolution. Exit 0 if feasible, 1 if not, 2 on bad input.",
+        epilog="PATH.csv: the header x,y,z,phi,theta,sigma (extra columns ignored), then one pose per line. "
+        "Margins are raw: the problem's length unit for the length margins, N for the tension margins.",
+    )
+    p.add_argument("problem", metavar="PROBLEM.cfg", help="problem file")
+    p.add_argument("path", metavar="PATH.csv", help="the path (e.g. from 'cablenav plan --output')")
+    p.add_argument(
+        "--resolution",
+        "-r",
+        type=_positive_float,
+        metavar="R",
+        help=f"largest step of the check, ambient units (default {_core.MOTION_RESOLUTION:g})",
+    )
+    p.set_defaults(run=run_verify)
+    return p
+
+
+def run_verify(args) -> int:
+    from . import planning
+
+    problem = _core.load_problem(args.problem)
+    poses = _core.read_path_csv(args.path)
+    v = planning.verify_path(problem, poses, args.resolution)
+    out = {"problem": problem.name, "path_file": args.path, "verified": v.feasible, **v.as_dict()}
+    print_json(out)
+    return 0 if v.feasible else EXIT_NOT_SOLVED
+
+
+# --------------------------------------------------------------------------------------------------- plot
+
+
+def add_plot(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "plot",
+        help="picture of a path: over the C-space slice (2-D motions) and its tension envelope",
+        description="Draw a path. For 2-D motions (a slice with two free coordinates, or the sphere task in "
+        "(alpha1, alpha2)) the top panel shows the path over the slice picture (feasible green, tension out of "
+        "range blue, length out of range orange, det J = 0 red, as 'cablenav slice'); the panel below (the only "
+        "one for other motions) shows the tension envelope along the path: fmin_i and fmax_i of every cable "
+        "(the band of tensions over the load's wrench ellipsoid) against the path length, with the limits f_lo "
+        "and f_hi dashed, as the inset of the paper's Fig. 10. Both panels are in the one image --output.",
+        epilog="--atlas ATLAS.csv (from 'cablenav plan --atlas-output', 2-D motions only): the paper's Fig. 10: "
+        "the chart polygons of the atlas over the slice (drawn in greys then), closed charts green, open charts "
+        "blue, frontier charts marked with a red x, the path on top. --polar: Fig. 11's polar view of a (phi, "
+        "theta) slice: theta as the radius, phi as the angle (the line theta = 0 becomes the centre point).",
+    )
+    p.add_argument("problem", metavar="PROBLEM.cfg", help="problem file")
+    p.add_argument("path", metavar="PATH.csv", help="the path (header x,y,z,phi,theta,sigma)")
+    p.add_argument("--output", "-o", metavar="OUT.png", required=True, help="image to write (.png, .svg or .pdf)")
+    p.add_argument("--atlas", metavar="ATLAS.csv", help="draw this atlas (see below)")
+    p.add_argument("--polar", action="store_true", help="polar view (theta radius, phi angle) of a (phi, theta) slice")
+    p.add_argument(
+        "--resolution",
+        "-n",
+        type=_resolution,
+        default=300,
+        metavar="N",
+        help="slice grid points per axis (default 300)",
+    )
+    p.add_argument("--dpi", type=int, default=120, help="resolution of the image (default 120)")
+    p.set_defaults(run=run_plot)
+    return p
+
+
+def run_plot(args) -> int:
+    from . import planning, plots
+
+    ext = os.path.splitext(args.output)[1].lower()
+    if ext not in (".png", ".svg", ".pdf"):
+        raise CliError(f"plot: --output: expected a file name ending in .png, .svg or .pdf, got {args.output!r}")
+    if not 10 <= args.dpi <= 1200:
+        raise CliError(f"plot: --dpi: expected an integer in [10, 1200], got {args.dpi}")
+    problem = _core.load_problem(args.problem)
+    poses = _core.read_path_csv(args.path)
+    plane = planning.plane_names(problem)
+    if args.atlas is not None and plane is None:
+        raise CliError(
+            f"plot: --atlas: the atlas is drawn for 2-D motions only; {problem.name} has a {problem.motion} motion "
+            f"of dimension {problem.motion_dimension}"
+        )
+    if args.polar and plane != ("phi", "theta"):
+        raise CliError(
+            f"plot: --polar: expected a slice with phi and theta free, got {problem.name}'s {problem.motion} motion"
+            + (f" in ({plane[0]}, {plane[1]})" if plane else f" of dimension {problem.motion_dimension}")
+        )
+    atlas = planning.read_atlas_csv(args.atlas, problem) if args.atlas is not None else None
+    os.makedirs(os.path.dirname(os.path.abspath(args.output)), exist_ok=True)
+    fig = plots.plot_path(problem, poses, atlas=atlas, polar=args.polar, resolution=args.resolution)
+    plots.save_figure(fig, args.output, dpi=args.dpi)
+    panels = "path over the slice and tension envelope" if plane is not None else "tension envelope"
+    print(
+        f"plot: {problem.name}: {len(poses)} poses, {panels}"
+        + (f", {len(atlas)} charts" if atlas else "")
+        + f" -> {args.output}"
+    )
+    return 0
+
+
 # ------------------------------------------------------------------------------------------------- driver
 
 #: the subcommands, in --help order; each adds its parser and sets run=
-COMMANDS: Sequence[Callable] = (add_evaluate, add_slice)
+def add_bench(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "bench",
+        help="run benchmark configurations (OMPL logs), build the Planner Arena database and the report",
+        description=(
+            "Run each CONFIG (a problem file, or a file whose [benchmark] section names one with problem = PATH, "
+            "with [benchmark] time_limit / mem_limit / run_count / output and a [planner] section listing "
+            "planners such as 'atlas-astar =' and 'rrtconnect:atlas =', and parameters such as "
+            "'rrtconnect:atlas.range = 0.5') with ompl::tools::Benchmark: one benchmark and one OMPL log per "
+            "space, a progress line per run. Every run records verified, min margin, violations, pose path "
+            "length, charts and the planner's own status. Then the logs go through OMPL's "
+            "ompl_benchmark_statistics into DB, and 'cablenav report' draws the figures and the Markdown table."
+        ),
+    )
+    p.add_argument("configs", nargs="+", metavar="CONFIG", help="benchmark configuration file(s)")
+    p.add_argument("--output", metavar="DIR", default=None, help="folder of the logs (default: each file's output)")
+    p.add_argument("--time-limit", type=_finite_float, default=0.0, metavar="S", help="override time_limit (s)")
+    p.add_argument("--run-count", type=int, default=0, metavar="N", help="override run_count")
+    p.add_argument("--db", metavar="DB", default=None, help="Planner Arena database to write (default: none)")
+    p.add_argument("--report", metavar="DIR", default=None, help="write the report of DB into DIR (needs --db)")
+    p.add_argument("--paper", action="store_true", help="the report sets the paper's Table 1 beside ours")
+    p.set_defaults(run=run_bench)
+    return p
+
+
+def run_bench(args) -> int:
+    if args.report and not args.db:
+        raise CliError("--report needs --db")
+    if args.run_count < 0 or args.time_limit < 0:
+        raise CliError("--run-count and --time-limit: expected positive numbers")
+    logs: List[str] = []
+    for config in args.configs:
+        if not os.path.isfile(config):
+            raise CliError(f"{config}: cannot open the benchmark configuration")
+        logs += _core.run_benchmark(
+            config,
+            output=args.output or "",
+            time_limit=args.time_limit,
+            run_count=args.run_count,
+            progress=lambda line: print(line, flush=True),
+        )
+    for log in logs:
+        print(f"log: {log}")
+    if args.db:
+        from . import report
+
+        report.make_database(logs, args.db)
+        print(f"database: {args.db}")
+        if args.report:
+            rep = report.report(args.db, args.report, report.PAPER_TABLE1 if args.paper else None)
+            for f in rep.files:
+                print(f"report: {f}")
+    return 0
+
+
+def add_report(sub) -> argparse.ArgumentParser:
+    from . import report
+
+    p = sub.add_parser(
+        "report",
+        help="figures (time, success, path length) and a Markdown table from a benchmark database",
+        description="Per problem: time box plots, success and verified-success bars, path-length box plots, and "
+        "report.md with one table per problem (and, with --paper, the paper's Table 1 beside ours).",
+    )
+    report.add_report_arguments(p)
+    return p
+
+
+COMMANDS: Sequence[Callable] = (add_evaluate, add_slice, add_plan, add_verify, add_plot, add_bench, add_report)
 
 
 def build_parser() -> ArgumentParser:

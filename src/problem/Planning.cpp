@@ -52,6 +52,7 @@ namespace cablenav::problem
         if (const auto *cp = dynamic_cast<const planning::ContinuationPlanner *>(ss->getPlanner().get()))
         {
             r.message = cp->lastMessage();
+            r.charts = cp->chartCount();  // frontier charts too (OMPL's atlas holds the interior ones)
             if (cp->provedInfeasible())
                 r.status = "Infeasible";
         }

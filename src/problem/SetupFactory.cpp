@@ -498,7 +498,17 @@ namespace cablenav::problem
                                  "max_charts_per_extension, separated, backoff, position_scale, position_bound, "
                                  "motion_resolution) or a planner parameter (" + list + ")");
             }
-            if (!planner->params().setParam(kv.first, kv.second))
+            bool ok = false;
+            try
+            {
+                ok = planner->params().setParam(kv.first, kv.second);
+            }
+            catch (const std::exception &e)
+            {
+                throw InputError("parameter \"" + kv.first + "\" of " + spec + ": cannot set it to \"" + kv.second +
+                                 "\" (" + e.what() + ")");
+            }
+            if (!ok)
                 throw InputError("parameter \"" + kv.first + "\" of " + spec + ": cannot set it to \"" + kv.second + "\"");
         }
     }

@@ -124,3 +124,44 @@ def assert_one_line_error(r: CliResult, *fragments: str) -> str:
     for f in fragments:
         assert f in line, (f, line)
     return line
+
+
+# ------------------------------------------------------------------------------------------------- planning
+
+ROBOT1_NOPATH = PROBLEMS / "robot1_nopath.cfg"
+ROBOT2_Q1_Q2 = PROBLEMS / "robot2_q1_q2.cfg"
+ROBOT2_Q2_Q3 = PROBLEMS / "robot2_q2_q3.cfg"
+
+
+def parse_json_line(text: str) -> dict:
+    """The one JSON object a subcommand prints: exactly one line, strict JSON (no NaN / Infinity)."""
+    import json
+
+    lines = text.splitlines()
+    assert len(lines) == 1, text
+
+    def no_constant(name):
+        raise AssertionError(f"non-standard JSON constant {name}")
+
+    obj = json.loads(lines[0], parse_constant=no_constant)
+    assert isinstance(obj, dict)
+    return obj
+
+
+@dataclass
+class PlannedOutputs:
+    """`cablenav plan` run once for the session: Robot 1 with atlas-gbf, its path and atlas files."""
+
+    result: CliResult
+    json: dict
+    path: Path
+    atlas: Path
+
+
+@pytest.fixture(scope="session")
+def robot1_planned(tmp_path_factory, cablenav_cli) -> PlannedOutputs:
+    out = tmp_path_factory.mktemp("planned")
+    path, atlas = out / "r1_path.csv", out / "r1_atlas.csv"
+    r = cablenav_cli("plan", ROBOT1, "--planner", "atlas-gbf", "--seed", "1", "--output", path, "--atlas-output", atlas)
+    assert r.returncode == 0, r.stderr
+    return PlannedOutputs(r, parse_json_line(r.stdout), path, atlas)
