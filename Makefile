@@ -15,7 +15,7 @@ APT_PACKAGES := libompl-dev libeigen3-dev libboost-serialization-dev libboost-fi
                 python3-dev python3-venv
 PY_PACKAGES := nanobind scikit-build-core numpy matplotlib pytest ompl==2.0.1
 
-.PHONY: demo test system venv cpp python test-cpp test-python bench clean
+.PHONY: demo test system venv cpp python bench table1 table1-quick clean
 
 # --- set-up -------------------------------------------------------------------------------------------------
 system:
@@ -50,10 +50,27 @@ demo: python
 	printf 'x,y,z,phi,theta,sigma\n0,0,350,-2.3,1.6,0.593411945678\n0,0,350,1.7,1.7,0.593411945678\n' > demo/robot1_start_goal.csv
 	$(VENV)/bin/cablenav evaluate benchmarks/problems/robot1_qs_qg.cfg --poses demo/robot1_start_goal.csv --output demo/robot1_start_goal_evaluated.csv
 	$(VENV)/bin/cablenav slice benchmarks/problems/robot1_qs_qg.cfg --vary phi theta --output demo/robot1_slice.png
-	@echo "demo: wrote demo/robot1_start_goal_evaluated.csv and demo/robot1_slice.png"
+	$(VENV)/bin/cablenav plan benchmarks/problems/robot1_qs_qg.cfg --planner atlas-astar --seed 1 \
+	  --output demo/robot1_path.csv --atlas-output demo/robot1_atlas.csv > demo/robot1_plan.json
+	@cat demo/robot1_plan.json
+	$(VENV)/bin/cablenav verify benchmarks/problems/robot1_qs_qg.cfg demo/robot1_path.csv > demo/robot1_verify.json
+	$(VENV)/bin/cablenav plot benchmarks/problems/robot1_qs_qg.cfg demo/robot1_path.csv --atlas demo/robot1_atlas.csv --output demo/robot1_atlas.png
+	$(VENV)/bin/cablenav plot benchmarks/problems/robot1_qs_qg.cfg demo/robot1_path.csv --atlas demo/robot1_atlas.csv --polar --output demo/robot1_atlas_polar.png
+	@echo "demo: wrote demo/robot1_path.csv (verified: demo/robot1_verify.json), demo/robot1_atlas.png (Fig. 10 with the tension envelope), demo/robot1_atlas_polar.png (Fig. 11), demo/robot1_slice.png (Fig. 9)"
+
+# the paper's Table 1 with every planner (about an hour here), and its quick variant (run_count 2, 3 s limits)
+table1: python
+	$(VENV)/bin/cablenav bench benchmarks/table1/*.cfg --output benchmarks/results/table1 \
+	  --db benchmarks/results/table1.db --report benchmarks/results/table1-report --paper
+
+table1-quick: python
+	$(VENV)/bin/cablenav bench benchmarks/table1/*.cfg --output benchmarks/results/quick --run-count 2 --time-limit 3 \
+	  --db benchmarks/results/quick.db --report benchmarks/results/quick-report --paper
 
 bench: python cpp
 	$(PY) benchmarks/bench_evaluate.py
+	$(BUILD)/benchmarks/bench_constraint
+	$(PY) benchmarks/bench_constraint.py
 
 clean:
 	rm -rf build demo
