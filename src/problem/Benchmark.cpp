@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/spaces/constraint/AtlasStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/tools/benchmark/Benchmark.h>
@@ -147,7 +148,16 @@ namespace cablenav::problem
             bench.setPreRunEvent([&](const ob::PlannerPtr &planner) {
                 // every run starts from an empty atlas (its anchors, start and goal, stay)
                 if (kind == SpaceKind::Atlas || kind == SpaceKind::TangentBundle)
+                {
                     ctx.setup()->getStateSpace()->as<ob::AtlasStateSpace>()->clear();
+                    // the query's states cache the charts they were found in: those charts are gone
+                    const auto pdef = ctx.setup()->getProblemDefinition();
+                    for (unsigned int k = 0; k < pdef->getStartStateCount(); ++k)
+                        pdef->getStartState(k)->as<ob::AtlasStateSpace::StateType>()->setChart(nullptr);
+                    if (auto goals = std::dynamic_pointer_cast<ob::GoalStates>(pdef->getGoal()))
+                        for (std::size_t k = 0; k < goals->getStateCount(); ++k)
+                            goals->getState(k)->as<ob::AtlasStateSpace::StateType>()->setChart(nullptr);
+                }
                 planner->clear();
             });
             bench.setPostRunEvent([&](const ob::PlannerPtr &planner, ompl::tools::Benchmark::RunProperties &run) {
