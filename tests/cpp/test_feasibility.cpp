@@ -17,32 +17,10 @@ using namespace cablenav::model;
 
 namespace
 {
-    /// a general hexapod: anchors do not coincide, base anchors not planar, full 36-number E, offset load
     HexapodModel generalHexapod(const WrenchEllipsoid *contact = nullptr)
     {
-        std::array<Vec3, 6> a, b;
-        for (int i = 0; i < 6; ++i)
-        {
-            const double ang = 2 * M_PI * i / 6 + (i % 2 ? 0.25 : -0.25);
-            a[i] = Vec3(300 * std::cos(ang), 300 * std::sin(ang), 20.0 * (i % 3));
-            const double angb = 2 * M_PI * i / 6 + (i % 2 ? 0.6 : -0.6) + 0.1;
-            b[i] = Vec3(90 * std::cos(angb), 90 * std::sin(angb), -5.0 * (i % 2));
-        }
-        CableLimits lim;
-        lim.lengthLo.setConstant(50);
-        lim.lengthHi.setConstant(900);
-        lim.tensionLo.setConstant(0.1);
-        lim.tensionHi.setConstant(20);
-        WrenchEllipsoid load;
-        load.center << 0.3, -0.2, 4.0, 10, -5, 2;
-        Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Random();
-        load.shape = A * A.transpose() + 10 * Mat6::Identity();
-        std::optional<WrenchEllipsoid> c;
-        if (contact)
-            c = *contact;
-        return HexapodModel(a, b, lim, Orientation::TiltTorsion, load, Vec3(12, -7, -30), c);
+        return *test::generalHexapod(0.6, contact);
     }
-
 }  // namespace
 
 TEST(Rotation, DerivativesMatchFiniteDifferences)

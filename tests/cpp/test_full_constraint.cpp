@@ -44,37 +44,10 @@ using cablenav::manifold::ReducedNavigationConstraint;
 
 namespace
 {
-    /// a general hexapod (after test_feasibility.cpp's, with the platform anchors spread ±1.5 rad instead of ±0.6
-    /// so that its feasible C-space is not tiny): anchors do not coincide, base anchors not planar, full 36-number E,
-    /// offset load point
+    /// the general hexapod of TestUtil.h with the platform anchors spread ±1.5 rad (its feasible C-space is not tiny)
     std::shared_ptr<const HexapodModel> generalHexapod(const WrenchEllipsoid *contact = nullptr)
     {
-        std::array<Vec3, 6> a, b;
-        for (int i = 0; i < 6; ++i)
-        {
-            const double ang = 2 * M_PI * i / 6 + (i % 2 ? 0.25 : -0.25);
-            a[i] = Vec3(300 * std::cos(ang), 300 * std::sin(ang), 20.0 * (i % 3));
-            const double angb = 2 * M_PI * i / 6 + (i % 2 ? 1.5 : -1.5) + 0.1;
-            b[i] = Vec3(90 * std::cos(angb), 90 * std::sin(angb), -5.0 * (i % 2));
-        }
-        CableLimits lim;
-        lim.lengthLo.setConstant(50);
-        lim.lengthHi.setConstant(900);
-        lim.tensionLo.setConstant(0.1);
-        lim.tensionHi.setConstant(20);
-        WrenchEllipsoid load;
-        load.center << 0.3, -0.2, 4.0, 10, -5, 2;
-        std::mt19937 rng(11);
-        std::uniform_real_distribution<double> u(-1, 1);
-        Mat6 A;
-        for (int r = 0; r < 6; ++r)
-            for (int c = 0; c < 6; ++c)
-                A(r, c) = u(rng);
-        load.shape = A * A.transpose() + 10 * Mat6::Identity();
-        std::optional<WrenchEllipsoid> c;
-        if (contact)
-            c = *contact;
-        return std::make_shared<HexapodModel>(a, b, lim, Orientation::TiltTorsion, load, Vec3(12, -7, -30), c);
+        return test::generalHexapod(1.5, contact);
     }
 
     WrenchEllipsoid someContact()
