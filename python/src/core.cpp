@@ -1025,25 +1025,7 @@ namespace cablenav::python
             .def(
                 "__init__",
                 [](PlanningContext *self, const Problem &pb, const std::string &spec, const problem::ParamMap &params) {
-                    try
-                    {
-                        new (self) PlanningContext(pb, spec, params);
-                    }
-                    catch (const ompl::Exception &)
-                    {
-                        throw;  // translated to InputError ("OMPL: ...")
-                    }
-                    catch (const std::runtime_error &e)
-                    {
-                        // OMPL's parameter setters convert values with functions that throw std::runtime_error
-                        // (e.g. "Failed converting string to real number"): bad input, name the parameters
-                        std::string given;
-                        for (const auto &kv : params)
-                            given += (given.empty() ? "" : ", ") + kv.first + "=" + kv.second;
-                        throw InputError(spec + ": a parameter value was rejected: " + e.what() +
-                                         (given.empty() ? std::string(" (parameters from the problem file)")
-                                                        : " (parameters: " + given + ")"));
-                    }
+                    new (self) PlanningContext(pb, spec, params);  // errors: InputError (and ompl::Exception, translated)
                 },
                 "problem"_a, "spec"_a, "params"_a = problem::ParamMap{},
                  "Validate and build; raises InputError naming what is wrong (planner, space, parameter, start or "

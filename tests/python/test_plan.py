@@ -224,7 +224,7 @@ BAD_PLANS = {
     "unknown_parameter": (dict(planner="rrtconnect:atlas", params={"rnage": 0.1}), 'unknown parameter "rnage"'),
     "bad_parameter_value": (
         dict(planner="rrtconnect:atlas", params={"range": "abc"}),
-        "a parameter value was rejected",
+        'parameter "range" of rrtconnect:atlas: cannot set it to "abc"',
     ),
     "bad_strategy": (dict(planner="atlas-astar", params={"strategy": "dfs"}), "strategy"),
     "negative_radius": (dict(planner="atlas-gbf", params={"radius": -1}), "radius"),
