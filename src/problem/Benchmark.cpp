@@ -38,9 +38,10 @@ namespace cablenav::problem
             auto it = c.sections.find(key);
             if (it == c.sections.end())
                 return def;
-            const auto v = parseNumbers(it->second, c.file, key, {1})[0];
+            const std::string &file = c.configFile.empty() ? c.file : c.configFile;
+            const auto v = parseNumbers(it->second, file, key, {1})[0];
             if (positive && !(v > 0))
-                throw ProblemFileError(c.file, key, "expected a positive number, got \"" + it->second + "\"");
+                throw ProblemFileError(file, key, "expected a positive number, got \"" + it->second + "\"");
             return v;
         }
 
@@ -68,17 +69,20 @@ namespace cablenav::problem
         r.memLimit = number(c, "benchmark.mem_limit", r.memLimit, true);
         const double runs = number(c, "benchmark.run_count", r.runCount, true);
         if (runs != std::floor(runs))
-            throw ProblemFileError(c.file, "benchmark.run_count", "expected a positive integer");
+            throw ProblemFileError(c.configFile.empty() ? c.file : c.configFile, "benchmark.run_count",
+                                   "expected a positive integer");
         r.runCount = static_cast<unsigned int>(runs);
         auto out = c.sections.find("benchmark.output");
         if (out != c.sections.end())
         {
             r.output = out->second;
+            // relative to the configuration file (the problem file when it is the configuration)
+            const std::string &base = c.configFile.empty() ? c.file : c.configFile;
             if (!r.output.empty() && r.output.front() != '/')
             {
-                const auto slash = c.file.find_last_of('/');
+                const auto slash = base.find_last_of('/');
                 if (slash != std::string::npos)
-                    r.output = c.file.substr(0, slash + 1) + r.output;
+                    r.output = base.substr(0, slash + 1) + r.output;
             }
         }
         for (const auto &[k, v] : c.sectionList)
@@ -102,12 +106,12 @@ namespace cablenav::problem
             if (rest.find('.') != std::string::npos)
                 continue;
             if (!v.empty())
-                throw ProblemFileError(c.file, k, "a planner is listed with an empty value (\"" + rest +
+                throw ProblemFileError(c.configFile.empty() ? c.file : c.configFile, k, "a planner is listed with an empty value (\"" + rest +
                                                       " =\"); parameters are \"" + rest + ".NAME = VALUE\"");
             r.planners.push_back(rest);
         }
         if (r.planners.empty())
-            throw ProblemFileError(c.file, "planner", "no planners listed (expected a [planner] section with e.g. "
+            throw ProblemFileError(c.configFile.empty() ? c.file : c.configFile, "planner", "no planners listed (expected a [planner] section with e.g. "
                                                       "\"atlas-astar =\" and \"rrtconnect:atlas =\")");
         return r;
     }

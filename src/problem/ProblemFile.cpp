@@ -496,6 +496,7 @@ namespace cablenav::problem
         if (!pin)
             throw ProblemFileError(path, "benchmark.problem", "cannot open the problem file \"" + ref + "\"");
         Problem pb = parseProblem(pin, ref);
+        pb.configFile = path;
         for (const auto &[k, v] : entries)
         {
             pb.sections[k] = v;

@@ -53,6 +53,7 @@ namespace cablenav::problem
     struct Problem
     {
         std::string file;   ///< path the problem was read from
+        std::string configFile;  ///< the benchmark configuration that named this problem file (or "")
         std::string name;
         std::string units = "mm";   ///< "mm" or "m": the length unit of every length in the file
         std::shared_ptr<const model::HexapodModel> model;
