@@ -65,35 +65,11 @@ def _open_output(path: Optional[str]) -> TextIO:
 def read_poses_csv(path: str) -> np.ndarray:
     """Read a poses CSV: the header ``x,y,z,phi,theta,sigma`` then one pose per line (blank lines and lines
     starting with # are skipped). Raises InputError naming the file, the line and what was expected."""
-    header = ",".join(POSE_COLUMNS)
-    try:
-        with open(path, encoding="utf-8-sig", newline="") as f:
-            lines = f.read().splitlines()
-    except FileNotFoundError:
-        raise _core.InputError(f"{path}: cannot open the file (expected a poses CSV, header {header})") from None
-    except IsADirectoryError:
-        raise _core.InputError(f"{path}: is a directory (expected a poses CSV, header {header})") from None
-    except UnicodeDecodeError as e:
-        raise _core.InputError(f"{path}: not UTF-8 text ({e.reason}); expected a poses CSV, header {header}") from None
-    except OSError as e:
-        raise _core.InputError(f"{path}: cannot read the file ({e.strerror})") from None
+    from .planning import csv_records
 
+    header = ",".join(POSE_COLUMNS)
     rows: List[List[float]] = []
-    seen_header = False
-    for no, raw in enumerate(lines, start=1):
-        line = raw.strip()
-        if not line or line.startswith("#"):
-            continue
-        fields = [t.strip() for t in line.split(",")]
-        if not seen_header:
-            if fields != list(POSE_COLUMNS):
-                raise _core.InputError(f"{path}: line {no}: expected the header {header}, got {line!r}")
-            seen_header = True
-            continue
-        if len(fields) != 6:
-            raise _core.InputError(
-                f"{path}: line {no}: expected 6 comma-separated numbers ({header}), got {len(fields)} fields: {line!r}"
-            )
+    for no, fields in csv_records(path, POSE_COLUMNS, "a poses CSV", "numbers"):
         values = []
         for name, tok in zip(POSE_COLUMNS, fields):
             try:
@@ -104,8 +80,6 @@ def read_poses_csv(path: str) -> np.ndarray:
                 raise _core.InputError(f"{path}: line {no}: column {name}: expected a finite number, got {tok!r}")
             values.append(v)
         rows.append(values)
-    if not seen_header:
-        raise _core.InputError(f"{path}: expected the header {header}, got an empty file")
     if not rows:
         raise _core.InputError(f"{path}: expected at least one pose after the header {header}, got none")
     return np.array(rows, dtype=float).reshape(-1, 6)

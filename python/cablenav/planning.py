@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass, field
-from typing import Dict, List, Mapping, Optional, Tuple, Union
+from typing import Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -537,23 +537,22 @@ def _atlas_flag(path, no: int, fields: List[str], k: int) -> bool:
     return fields[k] == "1"
 
 
-def read_atlas_csv(path, problem: Optional[Problem] = None) -> Atlas:
-    """Read an atlas CSV written by :func:`write_atlas_csv` (``cablenav plan --atlas-output``). With a 2-D
-    ``problem``, ``plane`` holds the centres' picture-plane coordinates. Raises InputError naming the file, the
-    line and what was expected."""
-    header = ",".join(ATLAS_COLUMNS)
+def csv_records(path, columns: Sequence[str], what: str, noun: str = "values") -> Iterator[Tuple[int, List[str]]]:
+    """The data rows of a CSV file whose header is ``columns`` (blank lines and lines starting with # skipped), as
+    (line number, fields); every row has len(columns) fields. Raises InputError naming the file, the line and what
+    was expected (``what``: e.g. "a poses CSV")."""
+    header = ",".join(columns)
     try:
         with open(path, encoding="utf-8-sig", newline="") as f:
             lines = f.read().splitlines()
     except FileNotFoundError:
-        raise InputError(f"{path}: cannot open the file (expected an atlas CSV, header {header})") from None
+        raise InputError(f"{path}: cannot open the file (expected {what}, header {header})") from None
     except IsADirectoryError:
-        raise InputError(f"{path}: is a directory (expected an atlas CSV, header {header})") from None
+        raise InputError(f"{path}: is a directory (expected {what}, header {header})") from None
     except UnicodeDecodeError as e:
-        raise InputError(f"{path}: not UTF-8 text ({e.reason}); expected an atlas CSV, header {header}") from None
+        raise InputError(f"{path}: not UTF-8 text ({e.reason}); expected {what}, header {header}") from None
     except OSError as e:
         raise InputError(f"{path}: cannot read the file ({e.strerror})") from None
-    centres, radius, is_open, frontier, edges, polys = [], [], [], [], [], []
     seen_header = False
     for no, raw in enumerate(lines, start=1):
         line = raw.strip()
@@ -561,15 +560,26 @@ def read_atlas_csv(path, problem: Optional[Problem] = None) -> Atlas:
             continue
         fields = [t.strip() for t in line.split(",")]
         if not seen_header:
-            if fields != list(ATLAS_COLUMNS):
+            if fields != list(columns):
                 raise InputError(f"{path}: line {no}: expected the header {header}, got {line!r}")
             seen_header = True
             continue
-        if len(fields) != len(ATLAS_COLUMNS):
+        if len(fields) != len(columns):
             raise InputError(
-                f"{path}: line {no}: expected {len(ATLAS_COLUMNS)} comma-separated fields ({header}), got {len(fields)}"
+                f"{path}: line {no}: expected {len(columns)} comma-separated {noun} ({header}), "
+                f"got {len(fields)} fields: {line!r}"
             )
+        yield no, fields
+    if not seen_header:
+        raise InputError(f"{path}: expected the header {header}, got an empty file")
 
+
+def read_atlas_csv(path, problem: Optional[Problem] = None) -> Atlas:
+    """Read an atlas CSV written by :func:`write_atlas_csv` (``cablenav plan --atlas-output``). With a 2-D
+    ``problem``, ``plane`` holds the centres' picture-plane coordinates. Raises InputError naming the file, the
+    line and what was expected."""
+    centres, radius, is_open, frontier, edges, polys = [], [], [], [], [], []
+    for no, fields in csv_records(path, ATLAS_COLUMNS, "an atlas CSV", "fields"):
         try:
             ident = int(fields[0])
         except ValueError:
@@ -600,8 +610,6 @@ def read_atlas_csv(path, problem: Optional[Problem] = None) -> Atlas:
                 raise InputError(f"{path}: line {no}: column polygon: expected finite numbers, got {vertex!r}")
             poly.append((a, b))
         polys.append(np.array(poly, dtype=float).reshape(-1, 2))
-    if not seen_header:
-        raise InputError(f"{path}: expected the header {header}, got an empty file")
     n = len(centres)
     for i, es in enumerate(edges):
         bad = [e for e in es if not 0 <= e < n]
