@@ -12,8 +12,8 @@ JOBS ?= $(shell nproc)
 
 APT_PACKAGES := libompl-dev libeigen3-dev libboost-serialization-dev libboost-filesystem-dev \
                 libboost-system-dev libboost-program-options-dev libgtest-dev cmake ninja-build g++ \
-                python3-dev python3-venv
-PY_PACKAGES := nanobind scikit-build-core numpy matplotlib pytest ompl==2.0.1
+                python3-dev python3-venv libflint-arb-dev libflint-dev libfcl-dev libassimp-dev ffmpeg
+PY_PACKAGES := nanobind scikit-build-core numpy matplotlib pillow pytest hypothesis ompl==2.0.1
 
 .PHONY: demo test system venv cpp python bench table1 table1-quick clean
 
@@ -25,7 +25,8 @@ system:
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
 	fi
 
-$(VENV)/.deps: | system
+# re-run when this file changes (the package lists above); pip skips what is installed
+$(VENV)/.deps: Makefile | system
 	$(PYTHON) -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
 	$(PIP) install -q $(PY_PACKAGES)
