@@ -28,7 +28,8 @@ add_library(cablenav_model
   src/model/Pose.cpp
   src/model/WrenchEllipsoid.cpp
   src/model/HexapodModel.cpp
-  src/model/Feasibility.cpp)
+  src/model/Feasibility.cpp
+  src/model/Evaluate.cpp)
 target_include_directories(cablenav_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(cablenav_model PUBLIC Eigen3::Eigen)
@@ -36,11 +37,11 @@ add_library(cablenav::model ALIAS cablenav_model)
 
 # manifold: the navigation constraints (OMPL base), motion constraints, pose-space motion checks
 add_library(cablenav_manifold
-  src/manifold/MotionConstraints.cpp
+  src/manifold/MotionMap.cpp
   src/manifold/NavigationConstraint.cpp
   src/manifold/FullNavigationConstraint.cpp
   src/manifold/Factory.cpp
-  src/manifold/PoseMotion.cpp)
+  src/manifold/PoseMotionChecker.cpp)
 target_link_libraries(cablenav_manifold PUBLIC cablenav_model cablenav::ompl)
 add_library(cablenav::manifold ALIAS cablenav_manifold)
 
@@ -54,8 +55,7 @@ add_library(cablenav::planning ALIAS cablenav_planning)
 # problem: problem files, and (from the manifold issue on) setups and verification
 add_library(cablenav_problem
   src/problem/ProblemFile.cpp
-  src/problem/Evaluate.cpp
-  src/problem/SetupFactory.cpp
+  src/problem/PlanningContext.cpp
   src/problem/PathVerifier.cpp
   src/problem/Planning.cpp
   src/problem/Benchmark.cpp)

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "cablenav/manifold/NavigationConstraint.h"
-#include "cablenav/problem/SetupFactory.h"
+#include "cablenav/problem/PlanningContext.h"
 
 using namespace cablenav;
 using Clock = std::chrono::steady_clock;

@@ -33,16 +33,16 @@
 
 #include "cablenav/Errors.h"
 #include "cablenav/manifold/NavigationConstraint.h"
-#include "cablenav/manifold/PoseMotion.h"
+#include "cablenav/manifold/PoseMotionChecker.h"
 #include "cablenav/model/Feasibility.h"
 #include "cablenav/model/HexapodModel.h"
 #include "cablenav/model/Pose.h"
 #include "cablenav/planning/ContinuationPlanner.h"
-#include "cablenav/problem/Evaluate.h"
+#include "cablenav/model/Evaluate.h"
 #include "cablenav/problem/PathVerifier.h"
 #include "cablenav/problem/Planning.h"
 #include "cablenav/problem/ProblemFile.h"
-#include "cablenav/problem/SetupFactory.h"
+#include "cablenav/problem/PlanningContext.h"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -50,7 +50,7 @@ using namespace nb::literals;
 namespace cablenav::python
 {
     using model::HexapodModel;
-    using problem::Evaluation;
+    using model::Evaluation;
     using problem::Problem;
     using problem::SphereTask;
 
@@ -565,7 +565,7 @@ namespace cablenav::python
                 using Rows = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
                 const Eigen::Map<const Rows> q(poses.data(), static_cast<Eigen::Index>(poses.shape(0)), 6);
                 nb::gil_scoped_release release;
-                return problem::evaluatePoses(md, q);
+                return model::evaluatePoses(md, q);
             },
             "model"_a, "poses"_a.noconvert(),
             "Evaluate every row (x, y, z, phi, theta, sigma) of a C-contiguous float64 (N, 6) array, in C++, one "

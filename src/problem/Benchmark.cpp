@@ -15,7 +15,7 @@
 
 #include "cablenav/Errors.h"
 #include "cablenav/problem/Planning.h"
-#include "cablenav/problem/SetupFactory.h"
+#include "cablenav/problem/PlanningContext.h"
 
 #ifndef CABLENAV_VERSION
 #define CABLENAV_VERSION "0.0.0"

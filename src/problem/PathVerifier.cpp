@@ -7,7 +7,7 @@
 
 #include "cablenav/Errors.h"
 #include "cablenav/model/Pose.h"
-#include "cablenav/problem/SetupFactory.h"
+#include "cablenav/problem/PlanningContext.h"
 
 namespace cablenav::problem
 {

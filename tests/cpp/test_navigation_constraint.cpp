@@ -9,8 +9,8 @@
 #include "TestUtil.h"
 #include "cablenav/Errors.h"
 #include "cablenav/manifold/NavigationConstraint.h"
-#include "cablenav/manifold/PoseMotion.h"
-#include "cablenav/problem/SetupFactory.h"
+#include "cablenav/manifold/PoseMotionChecker.h"
+#include "cablenav/problem/PlanningContext.h"
 
 using namespace cablenav;
 using namespace cablenav::manifold;

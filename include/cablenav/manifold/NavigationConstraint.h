@@ -5,7 +5,7 @@
 
 #include <ompl/base/Constraint.h>
 
-#include "cablenav/manifold/MotionConstraints.h"
+#include "cablenav/manifold/MotionMap.h"
 #include "cablenav/model/Feasibility.h"
 #include "cablenav/model/HexapodModel.h"
 

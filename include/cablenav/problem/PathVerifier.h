@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "cablenav/manifold/PoseMotion.h"
+#include "cablenav/manifold/PoseMotionChecker.h"
 #include "cablenav/problem/ProblemFile.h"
 
 namespace cablenav::problem

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "cablenav/problem/PathVerifier.h"
-#include "cablenav/problem/SetupFactory.h"
+#include "cablenav/problem/PlanningContext.h"
 
 namespace cablenav::problem
 {

@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "cablenav/manifold/MotionConstraints.h"
+#include "cablenav/manifold/MotionMap.h"
 #include "cablenav/model/Feasibility.h"
 
 namespace cablenav::manifold

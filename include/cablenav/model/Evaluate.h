@@ -4,7 +4,7 @@
 
 #include "cablenav/model/HexapodModel.h"
 
-namespace cablenav::problem
+namespace cablenav::model
 {
     /// \brief Results of the closed-form evaluation for N poses, row per pose.
     struct Evaluation
@@ -20,6 +20,6 @@ namespace cablenav::problem
     };
 
     /// \brief Evaluate every row (x, y, z, phi, theta, sigma) of \p poses (one thread, no allocation per pose).
-    Evaluation evaluatePoses(const model::HexapodModel &model,
+    Evaluation evaluatePoses(const HexapodModel &model,
                              const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>> &poses);
-}  // namespace cablenav::problem
+}  // namespace cablenav::model

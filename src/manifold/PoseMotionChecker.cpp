@@ -1,4 +1,4 @@
-#include "cablenav/manifold/PoseMotion.h"
+#include "cablenav/manifold/PoseMotionChecker.h"
 
 #include <algorithm>
 #include <cmath>

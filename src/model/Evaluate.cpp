@@ -1,10 +1,10 @@
-#include "cablenav/problem/Evaluate.h"
+#include "cablenav/model/Evaluate.h"
 
 #include "cablenav/model/Feasibility.h"
 
-namespace cablenav::problem
+namespace cablenav::model
 {
-    Evaluation evaluatePoses(const model::HexapodModel &model,
+    Evaluation evaluatePoses(const HexapodModel &model,
                              const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>> &poses)
     {
         const Eigen::Index n = poses.rows();
@@ -17,11 +17,11 @@ namespace cablenav::problem
         e.minMargin.resize(n);
         e.feasible.resize(n);
         e.detJ.resize(n);
-        model::HexapodData data;
+        HexapodData data;
         for (Eigen::Index k = 0; k < n; ++k)
         {
             const Pose q = poses.row(k).transpose();
-            model::computeFeasibility(model, q, data);
+            computeFeasibility(model, q, data);
             e.lengths.row(k) = data.l.transpose();
             e.f0.row(k) = data.f0.transpose();
             e.fmin.row(k) = data.fmin.transpose();
@@ -33,4 +33,4 @@ namespace cablenav::problem
         }
         return e;
     }
-}  // namespace cablenav::problem
+}  // namespace cablenav::model

@@ -9,7 +9,7 @@
 #include <ompl/geometric/SimpleSetup.h>
 
 #include "cablenav/manifold/NavigationConstraint.h"
-#include "cablenav/manifold/PoseMotion.h"
+#include "cablenav/manifold/PoseMotionChecker.h"
 #include "cablenav/planning/ContinuationPlanner.h"
 #include "cablenav/problem/ProblemFile.h"
 

@@ -1,4 +1,4 @@
-#include "cablenav/manifold/MotionConstraints.h"
+#include "cablenav/manifold/MotionMap.h"
 
 #include <algorithm>
 #include <cmath>

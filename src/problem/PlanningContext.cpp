@@ -1,4 +1,4 @@
-#include "cablenav/problem/SetupFactory.h"
+#include "cablenav/problem/PlanningContext.h"
 
 #include <algorithm>
 #include <cmath>
