@@ -29,7 +29,9 @@ add_library(cablenav_model
   src/model/WrenchEllipsoid.cpp
   src/model/HexapodModel.cpp
   src/model/Feasibility.cpp
-  src/model/Evaluate.cpp)
+  src/model/Evaluate.cpp
+  src/model/SphereTask.cpp
+  src/model/PoseCost.cpp)
 target_include_directories(cablenav_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(cablenav_model PUBLIC Eigen3::Eigen)
@@ -41,7 +43,11 @@ add_library(cablenav_manifold
   src/manifold/NavigationConstraint.cpp
   src/manifold/FullNavigationConstraint.cpp
   src/manifold/Factory.cpp
-  src/manifold/PoseMotionChecker.cpp)
+  src/manifold/PoseMotionChecker.cpp
+  src/manifold/StateCoordinates.cpp
+  src/manifold/NavigationValidityChecker.cpp
+  src/manifold/PoseSpaceMotionValidator.cpp
+  src/manifold/MotionCoordinateProjection.cpp)
 target_link_libraries(cablenav_manifold PUBLIC cablenav_model cablenav::ompl)
 add_library(cablenav::manifold ALIAS cablenav_manifold)
 
@@ -55,6 +61,10 @@ add_library(cablenav::planning ALIAS cablenav_planning)
 # problem: problem files, and (from the manifold issue on) setups and verification
 add_library(cablenav_problem
   src/problem/ProblemFile.cpp
+  src/problem/PlannerRegistry.cpp
+  src/problem/Parameters.cpp
+  src/problem/TaskSpace.cpp
+  src/problem/Query.cpp
   src/problem/PlanningContext.cpp
   src/problem/PathVerifier.cpp
   src/problem/Planning.cpp

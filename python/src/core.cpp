@@ -148,11 +148,7 @@ namespace cablenav::python
             m.row(static_cast<Eigen::Index>(k)) = vs[k].transpose();
         return m;
     }
-    /// default bound of the position coordinates of a problem (as PlanningContext)
-    double defaultPositionBound(const Problem &pb)
-    {
-        return problem::magic::positionBoundFactor * pb.model->limits().lengthHi.maxCoeff();
-    }
+    using problem::defaultPositionBound;
 
     // ------------------------------------------------------------------------------------------------ errors
 
@@ -381,10 +377,16 @@ namespace cablenav::python
             .def_prop_ro("center", [](const SphereTask &s) -> Vec3 { return s.center; }, "r_c, (3,).")
             .def_ro("radius", &SphereTask::radius, "r_s (length unit).")
             .def_ro("torsion_free", &SphereTask::torsionFree, "Whether sigma is a free coordinate (else 0).")
-            .def("pose", &SphereTask::pose, "a1"_a, "a2"_a, "sigma"_a = 0.0,
+            .def("pose", &SphereTask::canonicalPose, "a1"_a, "a2"_a, "sigma"_a = 0.0,
                  "Pose (6,) for lambda = (a1, a2) and torsion sigma (ignored unless torsion_free).")
             .def("lambda_of", &SphereTask::lambda, "q"_a, "lambda = (a1, a2) of a pose, from its position.")
-            .def("residual", &SphereTask::residual, "q"_a, "Distance of a pose from the task; 0 on it.")
+            .def(
+                "residual",
+                [](const SphereTask &s, const Vec6 &q, const std::string &orientation) {
+                    return s.residual(q, model::orientationFromString(orientation));
+                },
+                "q"_a, "orientation"_a = "tilt-torsion",
+                "Distance of a pose from the task (length unit), its angles read in `orientation`; 0 on it.")
             .def("__repr__", [](const SphereTask &s) {
                 return "SphereTask(center=" + fmtVec(s.center) + ", radius=" + fmt(s.radius) +
                        ", torsion_free=" + (s.torsionFree ? "True" : "False") + ")";
@@ -954,14 +956,14 @@ namespace cablenav::python
         m.attr("OUTPUT_STEP") = problem::magic::outputStep;
         m.def(
             "verify_path",
-            [](const Problem &pb, const PoseArray &poses, double resolution, bool scanAll) {
-                if (!(resolution > 0) || !std::isfinite(resolution))
-                    throw InputError("resolution: expected a positive number, got " + fmt(resolution));
+            [](const Problem &pb, const PoseArray &poses, std::optional<double> resolution, bool scanAll) {
+                if (resolution && (!(*resolution > 0) || !std::isfinite(*resolution)))
+                    throw InputError("resolution: expected a positive number, got " + fmt(*resolution));
                 std::vector<Pose> q = poseList(poses);
                 nb::gil_scoped_release release;
                 return problem::verifyPath(pb, q, resolution, scanAll);
             },
-            "problem"_a, "poses"_a.noconvert(), "resolution"_a = manifold::magic::motionResolution,
+            "problem"_a, "poses"_a.noconvert(), "resolution"_a = nb::none(),
             "scan_all"_a = true,
             "Verify a path (C-contiguous float64 (K, 6) poses): every straight pose segment between consecutive "
             "poses (phi, sigma the short way round) checked with the closed-form margins, adaptive steps of at most "
@@ -973,11 +975,10 @@ namespace cablenav::python
             "step_costs",
             [](const Problem &pb, const PoseArray &poses) {
                 const std::vector<Pose> q = poseList(poses);
-                const double scale = problem::defaultPositionScale(pb);
+                const model::PoseCost cost = problem::TaskSpace(pb).cost();
                 Eigen::VectorXd c(static_cast<Eigen::Index>(q.empty() ? 0 : q.size() - 1));
                 for (std::size_t k = 1; k < q.size(); ++k)
-                    c[static_cast<Eigen::Index>(k - 1)] =
-                        problem::stepCost(pb.cost, pb.sphere.center, pb.sphere.radius, q[k - 1], q[k], scale);
+                    c[static_cast<Eigen::Index>(k - 1)] = cost(q[k - 1], q[k]);
                 return c;
             },
             "problem"_a, "poses"_a.noconvert(), "Cost of each step of a pose path, (K - 1,); their sum is path_length.");

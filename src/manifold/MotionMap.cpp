@@ -40,19 +40,19 @@ namespace cablenav::manifold
         return m;
     }
 
-    MotionMap MotionMap::sphere(const Vec3 &center, double radius, bool torsionFree)
+    MotionMap MotionMap::sphere(const model::SphereTask &task, model::Orientation orientation)
     {
-        if (!(radius > 0))
+        if (!(task.radius > 0))
             throw InputError("sphere.radius: expected a positive radius");
         MotionMap m;
         m.kind_ = Kind::Sphere;
-        m.center_ = center;
-        m.radius_ = radius;
-        m.positionScale_ = radius;
-        m.dim_ = torsionFree ? 3 : 2;
+        m.sphere_ = task;
+        m.orientation_ = orientation;
+        m.positionScale_ = task.radius;
+        m.dim_ = task.torsionFree ? 3 : 2;
         m.names_ = {"alpha1", "alpha2"};
         m.periodic_ = {0};
-        if (torsionFree)
+        if (task.torsionFree)
         {
             m.names_.push_back("sigma");
             m.periodic_.push_back(2);
@@ -64,14 +64,7 @@ namespace cablenav::manifold
     {
         Pose q;
         if (kind_ == Kind::Sphere)
-        {
-            const double a1 = y[0], a2 = y[1];
-            q.head<3>() = center_ + radius_ * Vec3(std::cos(a2) * std::cos(a1), std::cos(a2) * std::sin(a1), -std::sin(a2));
-            q[3] = a1 - M_PI;  // Eq. 17
-            q[4] = M_PI / 2 - a2;
-            q[5] = dim_ == 3 ? y[2] : 0.0;
-            return q;
-        }
+            return sphere_.pose(y[0], y[1], dim_ == 3 ? y[2] : 0.0);
         q = base_;
         for (unsigned int k = 0; k < dim_; ++k)
         {
@@ -87,14 +80,7 @@ namespace cablenav::manifold
         D.setZero();
         if (kind_ == Kind::Sphere)
         {
-            const double a1 = y[0], a2 = y[1];
-            const double c1 = std::cos(a1), s1 = std::sin(a1), c2 = std::cos(a2), s2 = std::sin(a2);
-            D.block<3, 1>(0, 0) = radius_ * Vec3(-c2 * s1, c2 * c1, 0);
-            D.block<3, 1>(0, 1) = radius_ * Vec3(-s2 * c1, -s2 * s1, -c2);
-            D(3, 0) = 1;
-            D(4, 1) = -1;
-            if (dim_ == 3)
-                D(5, 2) = 1;
+            D = sphere_.jacobian(y[0], y[1]).leftCols(dim_);
             return;
         }
         for (unsigned int k = 0; k < dim_; ++k)
@@ -135,15 +121,12 @@ namespace cablenav::manifold
 
     double MotionMap::residual(const Pose &q) const
     {
+        if (kind_ == Kind::Sphere)
+            return sphere_.residual(q, orientation_) / positionScale_;
         const Pose on = pose(coordinates(q));
         double r = (on.head<3>() - q.head<3>()).norm() / positionScale_;
-        const Mat3 Ra = model::rotation(model::Orientation::TiltTorsion, q[3], q[4], q[5]);
-        const Mat3 Rb = model::rotation(model::Orientation::TiltTorsion, on[3], on[4], on[5]);
-        if (kind_ == Kind::Sphere)
-            r += model::rotationDistance(Ra, Rb);
-        else
-            for (int j = 3; j < 6; ++j)
-                r += std::abs(model::wrapAngle(on[j] - q[j]));
+        for (int j = 3; j < 6; ++j)
+            r += std::abs(model::wrapAngle(on[j] - q[j]));
         return r;
     }
 

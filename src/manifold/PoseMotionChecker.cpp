@@ -5,6 +5,7 @@
 
 #include "cablenav/Errors.h"
 #include "cablenav/model/Pose.h"
+#include "cablenav/model/PoseCost.h"
 
 namespace cablenav::manifold
 {
@@ -59,10 +60,7 @@ namespace cablenav::manifold
 
     Pose PoseMotionChecker::poseDifference(const Pose &q0, const Pose &q1)
     {
-        Pose d = q1 - q0;
-        d[3] = model::wrapAngle(d[3]);
-        d[5] = model::wrapAngle(d[5]);
-        return d;
+        return model::poseDifference(q0, q1);
     }
 
     double PoseMotionChecker::poseStepLength(const Pose &dq) const

@@ -184,7 +184,7 @@ namespace cablenav::problem
                     for (std::size_t k = 0; k < path->getStateCount(); ++k)
                         ys.push_back(ctx.motionCoordinates(path->getState(k)));
                     const auto poses = densify(ctx.motion(), ys);
-                    const auto v = verifyPath(config, poses, ctx.checker()->resolution(), true);
+                    const auto v = verifyPath(ctx.taskSpace(), poses, true);
                     verified = v.feasible;
                     run["min margin REAL"] = std::to_string(v.check.minMargin);
                     run["violations INTEGER"] = std::to_string(v.check.violations);

@@ -7,7 +7,6 @@
 
 #include "cablenav/Errors.h"
 #include "cablenav/model/Pose.h"
-#include "cablenav/problem/PlanningContext.h"
 
 namespace cablenav::problem
 {
@@ -23,63 +22,52 @@ namespace cablenav::problem
         return s.str();
     }
 
-    double stepCost(CostType cost, const Vec3 &c, double r, const Pose &a, const Pose &b, double positionScale)
-    {
-        switch (cost)
-        {
-            case CostType::SO3:
-            {
-                const auto o = model::Orientation::TiltTorsion;
-                return model::rotationDistance(model::rotation(o, a[3], a[4], a[5]), model::rotation(o, b[3], b[4], b[5]));
-            }
-            case CostType::Euclidean:
-            {
-                Pose d = manifold::PoseMotionChecker::poseDifference(a, b);
-                d.head<3>() /= positionScale;
-                return d.norm();
-            }
-            case CostType::GreatCircle:
-            {
-                const Vec3 na = a.head<3>() - c, nb = b.head<3>() - c;
-                return r * std::atan2(na.cross(nb).norm(), na.dot(nb));
-            }
-        }
-        return 0;
-    }
-
-    double pathLength(const Problem &problem, const std::vector<Pose> &poses)
-    {
-        double len = 0;
-        const double scale = defaultPositionScale(problem);
-        for (std::size_t k = 1; k < poses.size(); ++k)
-            len += stepCost(problem.cost, problem.sphere.center, problem.sphere.radius, poses[k - 1], poses[k], scale);
-        return len;
-    }
-
-    PathVerification verifyPath(const Problem &problem, const std::vector<Pose> &poses, double resolution, bool scanAll)
+    PathVerification verifyPath(const TaskSpace &task, const std::vector<Pose> &poses, bool scanAll)
     {
         PathVerification v;
         v.poses = poses.size();
+        const manifold::PoseMotionChecker checker = task.verificationChecker();
+        v.resolution = checker.resolution();
         if (poses.empty())
             return v;
-        const manifold::MotionMap motion = makeMotionMap(problem, defaultPositionScale(problem));
-        manifold::PoseMotionChecker checker(problem.model, motion, resolution);
         for (const Pose &q : poses)
-            v.motionResidual = std::max(v.motionResidual, motion.residual(q));
+            v.motionResidual = std::max(v.motionResidual, task.motion().residual(q));
         if (poses.size() == 1)
             v.check = checker.checkPoses(poses[0], poses[0], scanAll);
         for (std::size_t k = 1; k < poses.size(); ++k)
         {
             const bool wasValid = v.check.valid;
-            v.check.append(checker.checkPoses(poses[k - 1], poses[k], scanAll));
+            const double minBefore = v.check.minMargin;
+            const manifold::SegmentCheck seg = checker.checkPoses(poses[k - 1], poses[k], scanAll);
+            v.check.append(seg);
             if (wasValid && !v.check.valid)
                 v.firstViolationSegment = k - 1;
+            if (k == 1 || seg.minMargin < minBefore)
+                v.minMarginSegment = k - 1;
             if (!v.check.valid && !scanAll)
                 break;
         }
         v.feasible = v.check.valid;
-        v.length = pathLength(problem, poses);
+        v.length = task.cost().pathLength(poses);
         return v;
+    }
+
+    PathVerification verifyPath(const Problem &problem, const std::vector<Pose> &poses,
+                                std::optional<double> resolution, bool scanAll)
+    {
+        ParamMap given;
+        if (resolution)
+        {
+            std::ostringstream s;
+            s << std::setprecision(17) << *resolution;
+            given["space.motion_resolution"] = s.str();
+        }
+        return verifyPath(TaskSpace(problem, ParameterValues(problem, "", given)), poses, scanAll);
+    }
+
+    double pathLength(const Problem &problem, const std::vector<Pose> &poses)
+    {
+        return TaskSpace(problem).cost().pathLength(poses);
     }
 
     std::vector<Pose> readPathCsv(const std::string &file)

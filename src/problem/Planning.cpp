@@ -64,7 +64,7 @@ namespace cablenav::problem
                 ys.push_back(ctx.motionCoordinates(p.getState(k)));
             r.states = ys.size();
             r.path = densify(ctx.motion(), ys);
-            r.verification = verifyPath(ctx.problem(), r.path, ctx.checker()->resolution());
+            r.verification = verifyPath(ctx.taskSpace(), r.path);
             r.verified = r.verification.feasible;
         }
         return r;

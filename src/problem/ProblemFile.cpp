@@ -31,48 +31,6 @@ namespace cablenav::problem
         return "?";
     }
 
-    std::string toString(CostType c)
-    {
-        switch (c)
-        {
-            case CostType::SO3:
-                return "so3";
-            case CostType::Euclidean:
-                return "euclidean";
-            case CostType::GreatCircle:
-                return "great-circle";
-        }
-        return "?";
-    }
-
-    Pose SphereTask::pose(double a1, double a2, double sigma) const
-    {
-        Pose q;
-        q.head<3>() = center + radius * Vec3(std::cos(a2) * std::cos(a1), std::cos(a2) * std::sin(a1), -std::sin(a2));
-        q[3] = model::wrapAngle(a1 - M_PI);  // Eq. 17
-        q[4] = std::clamp(M_PI / 2 - a2, 0.0, M_PI);  // rounding of a2 = ±pi/2 given in decimals
-        q[5] = torsionFree ? sigma : 0.0;
-        return q;
-    }
-
-    std::array<double, 2> SphereTask::lambda(const Pose &q) const
-    {
-        const Vec3 n = (q.head<3>() - center) / radius;
-        return {std::atan2(n.y(), n.x()), std::asin(std::clamp(-n.z(), -1.0, 1.0))};
-    }
-
-    double SphereTask::residual(const Pose &q) const
-    {
-        const auto lam = lambda(q);
-        const Pose on = pose(lam[0], lam[1], q[5]);
-        double r = std::abs((q.head<3>() - center).norm() - radius);
-        // orientation: compare rotations, so that theta = 0 (phi arbitrary) is handled
-        const auto o = model::Orientation::TiltTorsion;
-        r += radius * model::rotationDistance(model::rotation(o, q[3], q[4], q[5]),
-                                              model::rotation(o, on[3], on[4], on[5]));
-        return r;
-    }
-
     unsigned int Problem::motionDimension() const
     {
         switch (motion)
@@ -440,7 +398,7 @@ namespace cablenav::problem
                 const auto l = r.nums(lk, {2, 3});
                 if (l.size() == 3 && !pb.sphere.torsionFree)
                     throw ProblemFileError(file, lk, "expected 2 numbers (alpha1 alpha2) with sphere.torsion = fixed");
-                return pb.sphere.pose(l[0], l[1], l.size() == 3 ? l[2] : 0.0);
+                return pb.sphere.canonicalPose(l[0], l[1], l.size() == 3 ? l[2] : 0.0);
             }
             if (!r.has(k))
                 throw ProblemFileError(file, k,

@@ -124,7 +124,7 @@ TEST(ProblemFile, ShippedProblemsLoad)
     }
     const Problem s = test::loadPaperProblem("robot2_q2_q3_sigma_free");
     EXPECT_EQ(s.motionDimension(), 3u);
-    EXPECT_NEAR(s.sphere.residual(s.start), 0, 1e-9);
+    EXPECT_NEAR(s.sphere.residual(s.start, s.model->orientation()), 0, 1e-9);
 }
 
 TEST(ProblemFile, UnitsMetresMakeRobot1StartInfeasible)

@@ -228,7 +228,7 @@ BAD_PLANS = {
     ),
     "bad_strategy": (dict(planner="atlas-astar", params={"strategy": "dfs"}), "strategy"),
     "negative_radius": (dict(planner="atlas-gbf", params={"radius": -1}), "radius"),
-    "space_param_on_pointwise": (dict(planner="rrtconnect:pointwise", params={"rho": 0.1}), "space is pointwise"),
+    "space_param_on_pointwise": (dict(planner="rrtconnect:pointwise", params={"rho": 0.1}), "does not apply to rrtconnect:pointwise"),
     "bad_time_limit": (dict(planner="rrtconnect:atlas", time_limit=0), "time limit"),
     "bad_seed": (dict(planner="rrtconnect:atlas", seed=-1), "seed"),
 }

@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "cablenav/model/Pose.h"
+#include "cablenav/model/SphereTask.h"
 #include "cablenav/model/Types.h"
 
 namespace cablenav::manifold
@@ -33,8 +35,14 @@ namespace cablenav::manifold
         static MotionMap free(double positionScale);
         /// \brief The coordinates with fixed[j] are held at base[j].
         static MotionMap slice(const Pose &base, const std::array<bool, 6> &fixed, double positionScale);
-        /// \brief Sphere task of Eq. 17 (tilt-and-torsion angles); torsionFree adds σ as a third coordinate.
-        static MotionMap sphere(const Vec3 &center, double radius, bool torsionFree);
+        /// \brief Sphere task of Eq. 17 (model::SphereTask); torsionFree adds σ as a third coordinate.
+        /// \p orientation: the parametrization the pose angles are read in (for residual()).
+        static MotionMap sphere(const model::SphereTask &task,
+                                model::Orientation orientation = model::Orientation::TiltTorsion);
+        static MotionMap sphere(const Vec3 &center, double radius, bool torsionFree)
+        {
+            return sphere(model::SphereTask{center, radius, torsionFree});
+        }
 
         Kind kind() const
         {
@@ -81,8 +89,8 @@ namespace cablenav::manifold
         double positionScale_ = 1;
         Pose base_ = Pose::Zero();
         std::vector<int> free_;   // pose index of each y coordinate (Free, Slice)
-        Vec3 center_ = Vec3::Zero();
-        double radius_ = 0;
+        model::SphereTask sphere_;
+        model::Orientation orientation_ = model::Orientation::TiltTorsion;
         std::vector<int> periodic_;
         std::vector<std::string> names_;
     };

@@ -59,6 +59,10 @@ namespace cablenav::manifold
         {
             return motion_;
         }
+        const model::HexapodModel &model() const
+        {
+            return *model_;
+        }
         double resolution() const
         {
             return resolution_;

@@ -1,21 +1,26 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cablenav/manifold/PoseMotionChecker.h"
 #include "cablenav/problem/ProblemFile.h"
+#include "cablenav/problem/TaskSpace.h"
 
 namespace cablenav::problem
 {
     /// \brief Result of verifying a path of poses: every straight pose segment between consecutive poses (φ, σ
-    /// the shorter way round) checked with the closed-form margins (manifold::PoseMotionChecker).
+    /// the shorter way round) checked with the closed-form margins (manifold::PoseMotionChecker) — a sample test
+    /// at the checker's resolution ("verified at resolution ρ", guarantees.md), not a proof.
     struct PathVerification
     {
         bool feasible = false;          ///< every sample of every segment wrench-feasible
         manifold::SegmentCheck check;   ///< min margin (where), first violation (where), samples, violations
         std::size_t poses = 0;
         std::size_t firstViolationSegment = 0;  ///< segment index of the first violation (if any)
+        std::size_t minMarginSegment = 0;       ///< segment index of the smallest margin
+        double resolution = 0;          ///< the checker's resolution (ambient units)
         double length = 0;              ///< path length in the problem's cost metric
         double motionResidual = 0;      ///< largest distance of a pose from the motion constraint
 
@@ -23,15 +28,18 @@ namespace cablenav::problem
         std::string describeViolation() const;
     };
 
-    /// \brief Verify a path; \p scanAll counts every infeasible sample instead of stopping at the first.
+    /// \brief Verify a path with the task space's own motion map, resolution and cost (the planner's); the
+    /// threshold is 0 (wrench feasibility). \p scanAll counts every infeasible sample instead of stopping at
+    /// the first.
+    PathVerification verifyPath(const TaskSpace &task, const std::vector<Pose> &poses, bool scanAll = true);
+
+    /// \brief Verify a path of a problem: its task space with the file's [space] parameters; \p resolution
+    /// overrides space.motion_resolution.
     PathVerification verifyPath(const Problem &problem, const std::vector<Pose> &poses,
-                                double resolution = manifold::magic::motionResolution, bool scanAll = true);
+                                std::optional<double> resolution = std::nullopt, bool scanAll = true);
 
     /// \brief Cost of a pose path in the problem's metric (so3: rad, euclidean: pose units, great-circle: length).
     double pathLength(const Problem &problem, const std::vector<Pose> &poses);
-    /// \brief Cost of one step.
-    double stepCost(CostType cost, const Vec3 &sphereCenter, double sphereRadius, const Pose &a, const Pose &b,
-                    double positionScale);
 
     /// \brief Read a path file: header x,y,z,phi,theta,sigma (extra columns ignored), one pose per line.
     /// Throws InputError naming the file, the line and what was expected.

@@ -1,6 +1,5 @@
 #pragma once
 
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -10,51 +9,32 @@
 
 #include "cablenav/manifold/NavigationConstraint.h"
 #include "cablenav/manifold/PoseMotionChecker.h"
+#include "cablenav/manifold/StateCoordinates.h"
 #include "cablenav/planning/ContinuationPlanner.h"
+#include "cablenav/problem/Parameters.h"
+#include "cablenav/problem/PlannerRegistry.h"
 #include "cablenav/problem/ProblemFile.h"
+#include "cablenav/problem/Query.h"
+#include "cablenav/problem/TaskSpace.h"
 
 namespace cablenav::problem
 {
-    /// \brief Parameters by name, as strings (problem-file sections, CLI, Python keyword arguments).
-    using ParamMap = std::map<std::string, std::string>;
-
     namespace magic
     {
         /// output paths: consecutive poses at most this far apart (ambient units: rad, or position / scale)
         constexpr double outputStep = 0.01;
-        /// default bound of position coordinates, as a multiple of the largest cable length limit
-        constexpr double positionBoundFactor = 1.0;
     }  // namespace magic
 
-    /// \brief Kinds of state space a planner runs on ("planner:space").
-    enum class SpaceKind
-    {
-        Atlas,           ///< ompl::base::AtlasStateSpace on the navigation constraint
-        Projected,       ///< ompl::base::ProjectedStateSpace
-        TangentBundle,   ///< ompl::base::TangentBundleStateSpace
-        Pointwise,       ///< motion coordinates, closed-form validity, pose-space motion validator
-        PointwiseNaive   ///< motion coordinates, closed-form validity, OMPL's discrete motion checks (1 %)
-    };
-
-    std::string toString(SpaceKind k);
-
-    /// \brief The planner names accepted before ":space" (OMPL geometric planners, lower case), and the
-    /// continuation planner names (atlas-astar, atlas-gbf) that need no space.
-    const std::vector<std::string> &plannerNames();
-    const std::vector<std::string> &spaceNames();
-
-    /// \brief Everything needed to plan one problem with one (planner, space): the constraint, the OMPL space
-    /// and setup with start, goal copies (2π-shifted), validity checker and pose-space motion validator.
-    /// Construction validates the query (feasible, distinct start and goal, on the motion constraint) and
-    /// throws InputError with a message naming what is wrong.
+    /// \brief Assembles everything needed to plan one problem with one (planner, space): the task space
+    /// (motion map, checker, cost, bounds), the constraint, the OMPL space and setup with the query (start,
+    /// 2π-shifted goal copies), the validity checker, motion validator and projection, and the planner with its
+    /// parameters. Construction validates the query (Query) and throws InputError naming what is wrong.
     class PlanningContext
     {
     public:
         /// \param spec  "planner:space" (e.g. "rrtconnect:atlas") or "atlas-astar" / "atlas-gbf"
-        /// \param params  space parameters (rho, epsilon, alpha, exploration, delta, lambda,
-        ///   max_charts_per_extension, separated, position_scale, position_bound, motion_resolution) and planner
-        ///   parameters (by OMPL name, e.g. range); unknown names are an error. Problem sections [space] and
-        ///   [planner] are applied first, then params.
+        /// \param params  parameters by name (owner.name or a bare name; `cablenav params SPEC` lists them);
+        ///   the problem's [space] and [planner] sections are applied first
         PlanningContext(const Problem &problem, const std::string &spec, const ParamMap &params = {});
 
         const Problem &problem() const
@@ -63,19 +43,27 @@ namespace cablenav::problem
         }
         const std::string &spec() const
         {
-            return spec_;
+            return spec_.text;
         }
         const std::string &plannerName() const
         {
-            return plannerName_;
+            return spec_.planner;
         }
         SpaceKind spaceKind() const
         {
-            return spaceKind_;
+            return spec_.space;
         }
         bool constrained() const
         {
-            return spaceKind_ != SpaceKind::Pointwise && spaceKind_ != SpaceKind::PointwiseNaive;
+            return isConstrained(spec_.space);
+        }
+        const ParameterValues &parameters() const
+        {
+            return values_;
+        }
+        const TaskSpace &taskSpace() const
+        {
+            return task_;
         }
         /// \brief The navigation constraint (null on the pointwise spaces).
         const std::shared_ptr<manifold::NavigationConstraint> &constraint() const
@@ -84,11 +72,11 @@ namespace cablenav::problem
         }
         const manifold::MotionMap &motion() const
         {
-            return motion_;
+            return task_.motion();
         }
         const std::shared_ptr<manifold::PoseMotionChecker> &checker() const
         {
-            return checker_;
+            return task_.checker();
         }
         const ompl::geometric::SimpleSetupPtr &setup() const
         {
@@ -100,7 +88,7 @@ namespace cablenav::problem
         }
         double positionBound() const
         {
-            return positionBound_;
+            return task_.positionBound();
         }
 
         /// \brief Motion coordinates y of a state of this context's space.
@@ -110,11 +98,11 @@ namespace cablenav::problem
         /// \brief Lifted start / goal (the goal copy with k = 0) as ambient vectors.
         const Eigen::VectorXd &startVector() const
         {
-            return start_;
+            return query_.start;
         }
         const std::vector<Eigen::VectorXd> &goalVectors() const
         {
-            return goals_;
+            return query_.goals;
         }
         /// \brief Number of charts of the atlas (0 for other spaces).
         std::size_t charts() const;
@@ -134,31 +122,21 @@ namespace cablenav::problem
         const planning::ContinuationPlanner *continuation() const;
 
     private:
-        void applyParams(const ParamMap &params);
-        void prepareQuery(const Pose &start, const Pose &goal);
+        void buildSpace();
+        void applySpaceParameters();
         void installQuery();
-        ompl::base::PlannerPtr allocatePlanner(const ompl::base::SpaceInformationPtr &si, const std::string &plannerName) const;
-        static ParamMap gatherParams(const Problem &problem, const std::string &plannerName, const std::string &spec,
-                                     const ParamMap &params);
-        void configurePlanner(const ompl::base::PlannerPtr &planner, const std::string &spec, const ParamMap &all) const;
+        ompl::base::PlannerPtr allocatePlanner(const PlannerSpec &spec) const;
+        void configurePlanner(const ompl::base::PlannerPtr &planner, const PlannerSpec &spec,
+                              const ParameterValues &values) const;
 
         Problem problem_;
-        std::string spec_, plannerName_;
-        SpaceKind spaceKind_ = SpaceKind::Atlas;
-        manifold::MotionMap motion_;
+        PlannerSpec spec_;
+        ParameterValues values_;
+        TaskSpace task_;
         std::shared_ptr<manifold::NavigationConstraint> constraint_;
-        std::shared_ptr<manifold::PoseMotionChecker> checker_;
+        manifold::StateCoordinates coordinates_;
         ompl::base::StateSpacePtr space_;
         ompl::geometric::SimpleSetupPtr setup_;
-        double positionBound_ = 0;
-        Eigen::VectorXd start_;
-        std::vector<Eigen::VectorXd> goals_;
+        LiftedQuery query_;
     };
-
-    /// \brief Position scale default for a problem (length unit per ambient unit).
-    double defaultPositionScale(const Problem &problem);
-    /// \brief The motion map of a problem (slice at the start, sphere task, or free).
-    manifold::MotionMap makeMotionMap(const Problem &problem, double positionScale);
-    /// \brief The clearance of a problem (file keys or defaults).
-    manifold::Clearance makeClearance(const Problem &problem);
 }  // namespace cablenav::problem

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "cablenav/model/HexapodModel.h"
+#include "cablenav/model/PoseCost.h"
+#include "cablenav/model/SphereTask.h"
 #include "cablenav/model/Types.h"
 
 namespace cablenav::problem
@@ -21,32 +23,14 @@ namespace cablenav::problem
         Sphere   ///< the sphere task of Eq. 17, lambda = (alpha1, alpha2)
     };
 
-    /// \brief Path cost metric.
-    enum class CostType
-    {
-        SO3,         ///< geodesic angle |log(Raᵀ Rb)| (rad)
-        Euclidean,   ///< Euclidean distance of pose coordinates (angles wrapped)
-        GreatCircle  ///< great-circle distance on the task sphere (length unit)
-    };
+    /// \brief Path cost metric (model::PoseCost).
+    using CostType = model::CostType;
+    using model::toString;
 
     std::string toString(MotionType m);
-    std::string toString(CostType c);
 
-    /// \brief The sphere task of Eq. 17: p = center + radius (cos a2 cos a1, cos a2 sin a1, -sin a2),
-    /// phi = a1 - pi, theta = pi/2 - a2, sigma = 0 (or free).
-    struct SphereTask
-    {
-        Vec3 center = Vec3::Zero();
-        double radius = 0;
-        bool torsionFree = false;
-
-        /// \brief Pose for lambda = (a1, a2) and torsion sigma (0 unless torsionFree).
-        Pose pose(double a1, double a2, double sigma = 0.0) const;
-        /// \brief Distance of a pose from the task (position off the sphere, orientation off Eq. 17); 0 on it.
-        double residual(const Pose &q) const;
-        /// \brief lambda = (a1, a2) of a pose on the sphere (from its position).
-        std::array<double, 2> lambda(const Pose &q) const;
-    };
+    /// \brief The sphere task of Eq. 17 (model::SphereTask).
+    using SphereTask = model::SphereTask;
 
     /// \brief Everything a problem file says: the robot and its load (model), the query and the task.
     /// Lengths are in the file's units (mm by default, moments N·length unit), angles in rad.

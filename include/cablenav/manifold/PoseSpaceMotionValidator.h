@@ -1,0 +1,28 @@
+#pragma once
+
+#include <memory>
+
+#include <ompl/base/MotionValidator.h>
+
+#include "cablenav/manifold/PoseMotionChecker.h"
+#include "cablenav/manifold/StateCoordinates.h"
+
+namespace cablenav::manifold
+{
+    /// \brief OMPL motion validator for every space: the motion as the robot executes it — the straight segment
+    /// in motion coordinates — checked by the PoseMotionChecker, and the end state by the validity checker.
+    class PoseSpaceMotionValidator : public ompl::base::MotionValidator
+    {
+    public:
+        PoseSpaceMotionValidator(const ompl::base::SpaceInformationPtr &si,
+                                 std::shared_ptr<const PoseMotionChecker> checker, bool constrained);
+
+        bool checkMotion(const ompl::base::State *s1, const ompl::base::State *s2) const override;
+        bool checkMotion(const ompl::base::State *s1, const ompl::base::State *s2,
+                         std::pair<ompl::base::State *, double> &lastValid) const override;
+
+    private:
+        std::shared_ptr<const PoseMotionChecker> checker_;
+        StateCoordinates coordinates_;
+    };
+}  // namespace cablenav::manifold

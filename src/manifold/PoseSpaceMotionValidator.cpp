@@ -1,0 +1,58 @@
+#include "cablenav/manifold/PoseSpaceMotionValidator.h"
+
+#include <algorithm>
+
+#include <ompl/base/SpaceInformation.h>
+
+namespace ob = ompl::base;
+
+namespace cablenav::manifold
+{
+    PoseSpaceMotionValidator::PoseSpaceMotionValidator(const ob::SpaceInformationPtr &si,
+                                                       std::shared_ptr<const PoseMotionChecker> checker,
+                                                       bool constrained)
+      : ob::MotionValidator(si), checker_(std::move(checker)), coordinates_(checker_->motion().dimension(), constrained)
+    {
+    }
+
+    bool PoseSpaceMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2) const
+    {
+        if (!si_->isValid(s2))
+        {
+            ++invalid_;
+            return false;
+        }
+        const bool ok = checker_->checkMotion(coordinates_(s1), coordinates_(s2)).valid;
+        ok ? ++valid_ : ++invalid_;
+        return ok;
+    }
+
+    bool PoseSpaceMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2,
+                                               std::pair<ob::State *, double> &lastValid) const
+    {
+        const auto r = checker_->checkMotion(coordinates_(s1), coordinates_(s2));
+        if (r.valid && si_->isValid(s2))
+        {
+            ++valid_;
+            return true;
+        }
+        ++invalid_;
+        // back off from the first violation and keep the state only if it and its motion are valid
+        const double backoff = r.valid ? 0.9 : std::max(0.0, r.firstViolationAt - 0.05);
+        if (lastValid.first != nullptr)
+        {
+            double t = backoff;
+            si_->getStateSpace()->interpolate(s1, s2, t, lastValid.first);
+            if (t <= 0 || !si_->isValid(lastValid.first) ||
+                !checker_->checkMotion(coordinates_(s1), coordinates_(lastValid.first)).valid)
+            {
+                si_->copyState(lastValid.first, s1);
+                t = 0;
+            }
+            lastValid.second = t;
+        }
+        else
+            lastValid.second = backoff;
+        return false;
+    }
+}  // namespace cablenav::manifold
