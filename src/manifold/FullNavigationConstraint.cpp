@@ -108,23 +108,12 @@ namespace cablenav::manifold
 
     void FullNavigationConstraint::scaledShape(const Vec3 &chat, Mat6 &Ehat) const
     {
-        const Mat3 X = model::skew(chat);
+        // Eqs. 21 and 23 in scaled form (wrench frames and Minkowski bound of the model layer)
         if (!model_->contact())
-        {
-            // Eq. 21 in scaled form: Ê = ê31ᵀ Ê3 ê31, ê31 = [I 0; −X̂ I]
-            Mat6 e31 = Mat6::Identity();
-            e31.block<3, 3>(3, 0) = -X;
-            Ehat.noalias() = e31.transpose() * E3Hat_ * e31;
-        }
+            Ehat = model::shapeToBase(E3Hat_, chat);
         else
         {
-            // Eq. 23: Ê⁻¹ = 2 (T̂ Ê3⁻¹ T̂ᵀ + Êc⁻¹)
-            Mat6 T = Mat6::Identity();
-            T.block<3, 3>(3, 0) = X;
-            Mat6 S;
-            S.noalias() = T * E3invHat_ * T.transpose();
-            S = 2.0 * (S + EcInvHat_);
-            S = 0.5 * (S + S.transpose());
+            const Mat6 S = model::minkowskiBoundInverse(model::shapeInverseToBase(E3invHat_, chat), EcInvHat_);
             Eigen::LLT<Mat6> llt(S);
             Ehat = llt.solve(Mat6::Identity());
         }
@@ -169,9 +158,7 @@ namespace cablenav::manifold
         e.BV.noalias() = e.Jhat.transpose() * e.Z;
 
         // Eq. 20 scaled, plus the contact centre (Eq. 22)
-        e.w0hat.head<3>() = w3Hat_.head<3>();
-        e.w0hat.tail<3>() = w3Hat_.tail<3>() + e.chat.cross(Vec3(w3Hat_.head<3>()));
-        e.w0hat += wcHat_;
+        e.w0hat = model::wrenchToBase(w3Hat_, e.chat) + wcHat_;
         return true;
     }
 
@@ -191,7 +178,7 @@ namespace cablenav::manifold
         const Vec3 p = e.q.head<3>();
         for (int i = 0; i < 6; ++i)
         {
-            out.segment<3>(rowEq1 + 3 * i) = e.dhat.col(i) - (p + e.R * b[i] - a[i]) / L_;  // Eq. 1
+            out.segment<3>(rowEq1 + 3 * i) = e.dhat.col(i) - model::cableVector(p, e.R, a[i], b[i]) / L_;  // Eq. 1
             out[rowEq2 + i] = e.lhat[i] * e.lhat[i] - e.dhat.col(i).squaredNorm();        // Eq. 2
             const double l = L_ * e.lhat[i];
             out[rowEq10 + i] = rhoG_[i] * (Kg_[i] * (l - lim.lengthLo[i]) * (lim.lengthHi[i] - l) * e.g[i] - 1.0);  // Eq. 10
@@ -346,27 +333,19 @@ namespace cablenav::manifold
         if (!data.feasible)
             throw InputError("cannot lift the pose onto the navigation manifold: " + liftFailure(q));
         const auto &lim = model_->limits();
-        const auto &a = model_->base();
-        const auto &b = model_->platform();
 
         x.setZero();
         x.head(m) = y;
-        Mat6 Jhat;
+        // the kinematics of computeFeasibility, scaled: lengths by L, J's moment rows by L
+        Mat6 Jhat = data.J;
+        Jhat.bottomRows<3>() /= L_;
         for (int i = 0; i < 6; ++i)
         {
-            const Vec3 dhat = (q.head<3>() + data.R * b[i] - a[i]) / L_;
-            const double lhat = dhat.norm();
-            x.segment<3>(m + offD + 3 * i) = dhat;
-            x[m + offL + i] = lhat;
-            const Vec3 u = dhat / lhat;
-            Jhat.block<3, 1>(0, i) = u;
-            Jhat.block<3, 1>(3, i) = aHat_[i].cross(u);
+            x.segment<3>(m + offD + 3 * i) = data.d.col(i) / L_;
+            x[m + offL + i] = data.l[i] / L_;
         }
-        const Vec3 chat = (q.head<3>() + data.R * model_->loadPoint()) / L_;
-        Vec6 w0hat;
-        w0hat.head<3>() = w3Hat_.head<3>();
-        w0hat.tail<3>() = w3Hat_.tail<3>() + chat.cross(Vec3(w3Hat_.head<3>()));
-        w0hat += wcHat_;
+        const Vec3 chat = data.c / L_;
+        const Vec6 w0hat = model::wrenchToBase(w3Hat_, chat) + wcHat_;
         const Vec6 f0hat = Jhat.partialPivLu().solve(w0hat);
         Mat6 Ehat;
         scaledShape(chat, Ehat);

@@ -15,7 +15,7 @@ namespace cablenav::model
         const auto &b = model.platform();
         for (int i = 0; i < 6; ++i)
         {
-            data.d.col(i) = p + data.R * b[i] - a[i];  // Eq. 1
+            data.d.col(i) = cableVector(p, data.R, a[i], b[i]);
             data.l[i] = data.d.col(i).norm();          // Eq. 2
             data.u.col(i) = data.d.col(i) / data.l[i];
             data.J.block<3, 1>(0, i) = data.u.col(i);
@@ -31,13 +31,11 @@ namespace cablenav::model
         // wrench set in F1
         data.c = q.head<3>() + data.R * model.loadPoint();
         data.w0 = wrenchToBase(model.load().center, data.c);  // Eq. 20
-        Mat6 T = Mat6::Identity();
-        T.block<3, 3>(3, 0) = skew(data.c);
-        data.Einv = T * model.loadShapeInverse() * T.transpose();  // inverse of Eq. 21
+        data.Einv = shapeInverseToBase(model.loadShapeInverse(), data.c);
         if (model.contact())
         {
-            data.w0 += model.contact()->center;                               // Eq. 22
-            data.Einv = 2.0 * (data.Einv + model.contactShapeInverse());  // inverse of Eq. 23
+            data.w0 += model.contact()->center;  // Eq. 22
+            data.Einv = minkowskiBoundInverse(data.Einv, model.contactShapeInverse());
         }
 
         data.margins.segment<6>(0) = data.l - lim.lengthLo;

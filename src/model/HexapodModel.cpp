@@ -9,16 +9,26 @@
 
 namespace cablenav::model
 {
+    std::string limitIntervalError(double lo, double hi, bool nonNegative)
+    {
+        if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo < hi))
+            return "expected lo < hi";
+        if (nonNegative && lo < 0)
+            return "expected lo >= 0";
+        return "";
+    }
+
     namespace
     {
-        void checkInterval(const Vec6 &lo, const Vec6 &hi, const char *what)
+        void checkInterval(const Vec6 &lo, const Vec6 &hi, bool nonNegative, const char *what)
         {
             for (int i = 0; i < 6; ++i)
             {
-                if (!std::isfinite(lo[i]) || !std::isfinite(hi[i]) || !(lo[i] < hi[i]))
+                const std::string why = limitIntervalError(lo[i], hi[i], nonNegative);
+                if (!why.empty())
                 {
                     std::ostringstream s;
-                    s << what << " of cable " << i + 1 << ": expected lo < hi, got " << lo[i] << " " << hi[i];
+                    s << what << " of cable " << i + 1 << ": " << why << ", got " << lo[i] << " " << hi[i];
                     throw InputError(s.str());
                 }
             }
@@ -36,11 +46,8 @@ namespace cablenav::model
       , loadPoint_(loadPoint)
       , contact_(contact)
     {
-        checkInterval(limits.lengthLo, limits.lengthHi, "length limits");
-        checkInterval(limits.tensionLo, limits.tensionHi, "tension limits");
-        for (int i = 0; i < 6; ++i)
-            if (limits.lengthLo[i] < 0)
-                throw InputError("length limits of cable " + std::to_string(i + 1) + ": expected lo >= 0");
+        checkInterval(limits.lengthLo, limits.lengthHi, true, "length limits");
+        checkInterval(limits.tensionLo, limits.tensionHi, true, "tension limits");
         if (!isSymmetricPositiveDefinite(load.shape))
             throw InputError("load shape: expected a symmetric positive-definite 6x6 matrix");
         if (!load.center.allFinite() || !loadPoint.allFinite())

@@ -27,6 +27,19 @@ namespace cablenav::model
         return e31.transpose() * E_F3 * e31;
     }
 
+    Mat6 shapeInverseToBase(const Mat6 &Einv_F3, const Vec3 &c)
+    {
+        Mat6 T = Mat6::Identity();
+        T.block<3, 3>(3, 0) = skew(c);  // inverse of Eq. 21
+        return T * Einv_F3 * T.transpose();
+    }
+
+    Mat6 minkowskiBoundInverse(const Mat6 &EaInv, const Mat6 &EbInv)
+    {
+        const Mat6 S = 2.0 * (EaInv + EbInv);  // inverse of Eq. 23
+        return 0.5 * (S + S.transpose());
+    }
+
     WrenchEllipsoid minkowskiBound(const WrenchEllipsoid &a, const WrenchEllipsoid &b)
     {
         WrenchEllipsoid m;

@@ -239,12 +239,10 @@ namespace cablenav::problem
             {
                 const std::string k = base + "." + std::to_string(i + 1);
                 const auto v = r.has(k) ? r.nums(k, {2}) : all;
-                if (!(v[0] < v[1]))
+                const std::string why = model::limitIntervalError(v[0], v[1], true);
+                if (!why.empty())
                     throw ProblemFileError(r.file(), r.has(k) ? k : base,
-                                           "expected lo < hi, got \"" + r.str(r.has(k) ? k : base) + "\"");
-                if (v[0] < 0)
-                    throw ProblemFileError(r.file(), r.has(k) ? k : base,
-                                           "expected lo >= 0, got \"" + r.str(r.has(k) ? k : base) + "\"");
+                                           why + ", got \"" + r.str(r.has(k) ? k : base) + "\"");
                 lo[i] = v[0];
                 hi[i] = v[1];
             }

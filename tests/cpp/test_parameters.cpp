@@ -110,9 +110,13 @@ TEST(Parameters, ContinuationDeclarationsMatchThePlanner)
         std::string value;
         ASSERT_TRUE(ctx.setup()->getPlanner()->params().getParam(p.name, value)) << p.name;
         if (p.type == ParameterInfo::Type::Number || p.type == ParameterInfo::Type::Integer)
+        {
             EXPECT_DOUBLE_EQ(std::stod(value), std::stod(p.defaultValue)) << p.name;
-        if (p.type == ParameterInfo::Type::Boolean)
+        }
+        else if (p.type == ParameterInfo::Type::Boolean)
+        {
             EXPECT_EQ(value == "1", p.defaultValue == "true") << p.name;
+        }
     }
     EXPECT_EQ(declared, names.size());
 }

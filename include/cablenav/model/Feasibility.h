@@ -49,6 +49,12 @@ namespace cablenav::model
         Eigen::Matrix<double, 24, 6> Dq_margins;  ///< d margins / d q
     };
 
+    /// \brief Eq. 1: the cable vector d = p + R b − a from base anchor a to platform anchor b (F1).
+    inline Vec3 cableVector(const Vec3 &p, const Mat3 &R, const Vec3 &a, const Vec3 &b)
+    {
+        return p + R * b - a;
+    }
+
     /// \brief Cable vectors, lengths, unit vectors, rotation (and its derivatives) and the screw Jacobian.
     void computeKinematics(const HexapodModel &model, const Pose &q, HexapodData &data);
 

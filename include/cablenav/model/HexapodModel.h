@@ -19,6 +19,10 @@ namespace cablenav::model
         Vec6 tensionHi = Vec6::Constant(1e9);
     };
 
+    /// \brief The one check of a limit interval (lo, hi): "" when valid, otherwise what was expected ("expected
+    /// lo < hi", "expected lo >= 0" when \p nonNegative). The model and the problem reader both use it.
+    std::string limitIntervalError(double lo, double hi, bool nonNegative);
+
     /// \brief Immutable description of a cable hexapod and its task load (Pinocchio-style "model"; the
     /// per-pose scratch is HexapodData). Units are the user's: lengths in mm (or m), forces in N, moments in
     /// N·mm (or N·m). Build with the constructor, which validates everything and throws InputError.

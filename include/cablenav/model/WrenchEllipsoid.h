@@ -22,6 +22,12 @@ namespace cablenav::model
     /// \brief Moves an ellipsoid shape likewise (Eq. 21): E(F1) = e31ᵀ E(F3) e31, e31 = [I 0; -[c]× I].
     Mat6 shapeToBase(const Mat6 &E_F3, const Vec3 &c);
 
+    /// \brief The inverse shape moved likewise (the inverse of Eq. 21): E(F1)⁻¹ = T E(F3)⁻¹ Tᵀ, T = [I 0; [c]× I].
+    Mat6 shapeInverseToBase(const Mat6 &Einv_F3, const Vec3 &c);
+
+    /// \brief Inverse shape of the Minkowski bound (the inverse of Eq. 23): 2 (Ea⁻¹ + Eb⁻¹), symmetrized.
+    Mat6 minkowskiBoundInverse(const Mat6 &EaInv, const Mat6 &EbInv);
+
     /// \brief Ellipsoid bounding the Minkowski sum of two ellipsoids in one frame (Eqs. 22-23):
     /// center a.center + b.center, shape ½ Ea (Ea + Eb)⁻¹ Eb. Its inverse is 2 (Ea⁻¹ + Eb⁻¹).
     WrenchEllipsoid minkowskiBound(const WrenchEllipsoid &a, const WrenchEllipsoid &b);
