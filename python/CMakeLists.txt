@@ -18,7 +18,13 @@ find_package(nanobind CONFIG REQUIRED)
 nanobind_add_module(_core
   NB_STATIC          # libnanobind linked in: one self-contained extension
   STABLE_ABI         # abi3 where the interpreter allows it (Python >= 3.12); ignored otherwise
-  src/core.cpp
+  src/module.cpp
+  src/convert.cpp
+  src/errors.cpp
+  src/model.cpp
+  src/manifold.cpp
+  src/planning.cpp
+  src/problem.cpp
   src/benchmark.cpp)
 target_link_libraries(_core PRIVATE cablenav::problem)
 
