@@ -2,5 +2,5 @@ add_executable(cablenav_benchmark cablenav_benchmark.cpp)
 target_link_libraries(cablenav_benchmark PRIVATE cablenav::problem)
 install(TARGETS cablenav_benchmark RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-add_executable(bench_constraint bench_constraint.cpp)
+add_executable(bench_constraint bench_constraint.cpp ConstraintTiming.cpp)
 target_link_libraries(bench_constraint PRIVATE cablenav::problem)

@@ -5,6 +5,7 @@
 #include <random>
 #include <string>
 
+#include "ConstraintTiming.h"
 #include "cablenav/manifold/NavigationConstraint.h"
 #include "cablenav/problem/PlanningContext.h"
 
@@ -34,17 +35,7 @@ int main(int argc, char **argv)
         {
             const auto c = manifold::makeNavigationConstraint(form, pb.model, motion, problem::makeClearance(pb));
             const Eigen::VectorXd x0 = c->liftPose(pb.start);
-            Eigen::VectorXd F(c->getCoDimension());
-            Eigen::MatrixXd J(c->getCoDimension(), c->getAmbientDimension());
-            const int n = 5000;
-            auto t0 = Clock::now();
-            for (int i = 0; i < n; ++i)
-            {
-                c->function(x0, F);
-                c->jacobian(x0, J);
-            }
-            auto t1 = Clock::now();
-            fj[k] = seconds(t0, t1) / n * 1e6;
+            fj[k] = benchmarks::timeConstraint(*c, x0, 5000, benchmarks::ConstraintOperation::FunctionJacobian) * 1e6;
             // projections of the same perturbed states: ours (closed form) and OMPL's generic Newton iteration
             std::mt19937 rng(1);
             std::normal_distribution<double> g(0, 1);

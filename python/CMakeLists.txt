@@ -25,7 +25,9 @@ nanobind_add_module(_core
   src/manifold.cpp
   src/planning.cpp
   src/problem.cpp
-  src/benchmark.cpp)
+  src/benchmark.cpp
+  ${PROJECT_SOURCE_DIR}/benchmarks/ConstraintTiming.cpp)
+target_include_directories(_core PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
 target_link_libraries(_core PRIVATE cablenav::problem)
 
 install(TARGETS _core LIBRARY DESTINATION cablenav COMPONENT python)

@@ -1,7 +1,6 @@
 /// \file
 /// Bindings of the manifold layer (include/cablenav/manifold/): the navigation constraint of a problem.
 
-#include <chrono>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -12,6 +11,7 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
+#include "ConstraintTiming.h"
 #include "bindings.h"
 #include "cablenav/Errors.h"
 #include "cablenav/manifold/NavigationConstraint.h"
@@ -39,55 +39,6 @@ namespace cablenav::python
                                                  problem::makeMotionMap(pb, scale), problem::makeClearance(pb));
         h.positionBound = bound;
         return h;
-    }
-
-    /// seconds per call of one constraint operation, looped in C++ (for benchmarks/bench_constraint.py)
-    double timeConstraint(const ConstraintHandle &h, const Eigen::VectorXd &x, std::size_t calls, const std::string &what)
-    {
-        h.checkState(x.size(), "x");
-        if (calls == 0)
-            throw InputError("calls: expected a positive number");
-        enum Op { Function, Jacobian, Both, Project } op;
-        if (what == "function")
-            op = Function;
-        else if (what == "jacobian")
-            op = Jacobian;
-        else if (what == "function+jacobian")
-            op = Both;
-        else if (what == "project")
-            op = Project;
-        else
-            throw InputError("what: expected function, jacobian, function+jacobian or project, got " + quote(what));
-        Eigen::VectorXd f(h.co()), y(h.n());
-        Eigen::MatrixXd J(h.co(), h.n());
-        volatile double sink = 0;
-        nb::gil_scoped_release release;
-        const auto t0 = std::chrono::steady_clock::now();
-        for (std::size_t k = 0; k < calls; ++k)
-        {
-            switch (op)
-            {
-                case Function:
-                    h.c->function(x, f);
-                    sink = sink + f[0];
-                    break;
-                case Jacobian:
-                    h.c->jacobian(x, J);
-                    sink = sink + J(0, 0);
-                    break;
-                case Both:
-                    h.c->function(x, f);
-                    h.c->jacobian(x, J);
-                    sink = sink + f[0] + J(0, 0);
-                    break;
-                case Project:
-                    y = x;
-                    sink = sink + (h.c->project(y) ? y[0] : 0.0);
-                    break;
-            }
-        }
-        const auto t1 = std::chrono::steady_clock::now();
-        return std::chrono::duration<double>(t1 - t0).count() / static_cast<double>(calls);
     }
 
     void bind_manifold(nb::module_ &m)
@@ -255,9 +206,16 @@ namespace cablenav::python
                        "])";
             });
 
-        m.def("_time_constraint", &timeConstraint, "constraint"_a, "x"_a, "calls"_a,
-              "what"_a = "function+jacobian",
-              "Seconds per call of one constraint operation at x, looped `calls` times in C++ (GIL released): "
-              "\"function\", \"jacobian\", \"function+jacobian\" or \"project\" (from a copy of x each time).");
+        m.def(
+            "_time_constraint",
+            [](const ConstraintHandle &h, const Eigen::VectorXd &x, std::size_t calls, const std::string &what) {
+                h.checkState(x.size(), "x");
+                const auto op = benchmarks::constraintOperationFromString(what);
+                nb::gil_scoped_release release;
+                return benchmarks::timeConstraint(*h.c, x, calls, op);
+            },
+            "constraint"_a, "x"_a, "calls"_a, "what"_a = "function+jacobian",
+            "Seconds per call of one constraint operation at x, looped `calls` times in C++ (GIL released): "
+            "\"function\", \"jacobian\", \"function+jacobian\" or \"project\" (from a copy of x each time).");
     }
 }  // namespace cablenav::python
