@@ -26,10 +26,6 @@ namespace cablenav::planning
 {
     class ContinuationPlanner;
 }
-namespace cablenav::problem
-{
-    struct Problem;
-}
 
 namespace cablenav::python
 {
@@ -111,9 +107,6 @@ namespace cablenav::python
         /// throws InputError unless size is the ambient dimension
         void checkState(Eigen::Index size, const char *what) const;
     };
-
-    /// default bound of the position coordinates of a problem (as PlanningContext), length unit
-    double defaultPositionBound(const problem::Problem &pb);
 
     /// the atlas of a continuation planner as arrays (one row per chart) and lists (edges, polygons); planning.cpp
     nb::dict atlasTable(const planning::ContinuationPlanner &cp, const manifold::MotionMap &motion);

@@ -5,7 +5,6 @@
 
 #include "bindings.h"
 #include "cablenav/Errors.h"
-#include "cablenav/problem/PlanningContext.h"
 
 namespace cablenav::python
 {
@@ -60,11 +59,6 @@ namespace cablenav::python
         for (std::size_t k = 0; k < poses.size(); ++k)
             m.row(static_cast<Eigen::Index>(k)) = poses[k].transpose();
         return m;
-    }
-
-    double defaultPositionBound(const problem::Problem &pb)
-    {
-        return problem::magic::positionBoundFactor * pb.model->limits().lengthHi.maxCoeff();
     }
 
     void ConstraintHandle::checkState(Eigen::Index size, const char *what) const

@@ -14,6 +14,7 @@
 #include "ConstraintTiming.h"
 #include "bindings.h"
 #include "cablenav/Errors.h"
+#include "cablenav/manifold/MotionMap.h"
 #include "cablenav/manifold/NavigationConstraint.h"
 #include "cablenav/problem/PlanningContext.h"
 #include "cablenav/problem/ProblemFile.h"
@@ -31,7 +32,7 @@ namespace cablenav::python
         const double scale = positionScale ? *positionScale : problem::defaultPositionScale(pb);
         if (!(scale > 0) || !std::isfinite(scale))
             throw InputError("position_scale: expected a positive number, got " + fmt(scale));
-        const double bound = positionBound ? *positionBound : defaultPositionBound(pb);
+        const double bound = positionBound ? *positionBound : problem::defaultPositionBound(pb);
         if (!(bound > 0) || !std::isfinite(bound))
             throw InputError("position_bound: expected a positive number, got " + fmt(bound));
         ConstraintHandle h;
@@ -41,8 +42,77 @@ namespace cablenav::python
         return h;
     }
 
+    /// throws InputError unless n is the motion map's dimension
+    void checkMotionCoordinates(const manifold::MotionMap &mm, Eigen::Index n, const char *what)
+    {
+        if (n != static_cast<Eigen::Index>(mm.dimension()))
+            throw InputError(std::string(what) + ": expected " + std::to_string(mm.dimension()) +
+                             " motion coordinates, got " + std::to_string(n));
+    }
+
     void bind_manifold(nb::module_ &m)
     {
+        using manifold::MotionMap;
+        nb::class_<MotionMap>(m, "MotionMap",
+                              "The motion constraint as a map y -> q(y) from the motion coordinates y to poses (a slice "
+                              "keeps the free pose coordinates, positions divided by position_scale; the sphere task is "
+                              "Eq. 17; a free motion keeps all six). Made by motion_map(problem) or "
+                              "PlanningContext.motion.")
+            .def_prop_ro("kind",
+                         [](const MotionMap &mm) {
+                             switch (mm.kind())
+                             {
+                                 case MotionMap::Kind::Slice:
+                                     return std::string("slice");
+                                 case MotionMap::Kind::Sphere:
+                                     return std::string("sphere");
+                                 default:
+                                     return std::string("free");
+                             }
+                         },
+                         "\"free\", \"slice\" or \"sphere\".")
+            .def_prop_ro("dimension", &MotionMap::dimension, "Number of motion coordinates m.")
+            .def_prop_ro("position_scale", &MotionMap::positionScale, "Length unit per ambient unit of positions.")
+            .def_prop_ro("names", [](const MotionMap &mm) { return mm.names(); }, "Names of the motion coordinates.")
+            .def_prop_ro("periodic", [](const MotionMap &mm) { return mm.periodicCoordinates(); },
+                         "Indices of y that are angles of period 2*pi.")
+            .def(
+                "pose",
+                [](const MotionMap &mm, const Eigen::VectorXd &y) -> Vec6 {
+                    checkMotionCoordinates(mm, y.size(), "pose: y");
+                    return mm.pose(y);
+                },
+                "y"_a, "q(y), (6,); angles not wrapped.")
+            .def(
+                "poses",
+                [](const MotionMap &mm, const RowMatX &ys) {
+                    checkMotionCoordinates(mm, ys.cols(), "poses: y");
+                    PoseRows q(ys.rows(), 6);
+                    for (Eigen::Index k = 0; k < ys.rows(); ++k)
+                        q.row(k) = mm.pose(ys.row(k).transpose()).transpose();
+                    return q;
+                },
+                "y"_a, "q(y) of every row of an (N, m) array, (N, 6); angles not wrapped.")
+            .def("coordinates", [](const MotionMap &mm, const Vec6 &q) { return mm.coordinates(q); }, "pose"_a,
+                 "y of a pose on the motion constraint, (m,).")
+            .def(
+                "coordinates_of",
+                [](const MotionMap &mm, const PoseArray &poses) {
+                    const std::vector<Pose> q = poseList(poses);
+                    RowMatX y(static_cast<Eigen::Index>(q.size()), mm.dimension());
+                    for (std::size_t k = 0; k < q.size(); ++k)
+                        y.row(static_cast<Eigen::Index>(k)) = mm.coordinates(q[k]).transpose();
+                    return y;
+                },
+                "poses"_a.noconvert(), "y of every row of a C-contiguous float64 (N, 6) array of poses, (N, m).")
+            .def("residual", &MotionMap::residual, "pose"_a, "Distance of a pose from the motion constraint (0 on it).")
+            .def("__repr__", [](const MotionMap &mm) {
+                std::string names;
+                for (const auto &n : mm.names())
+                    names += (names.empty() ? "" : ", ") + quote(n);
+                return "MotionMap(names=[" + names + "], position_scale=" + fmt(mm.positionScale()) + ")";
+            });
+
         nb::class_<ConstraintHandle>(
             m, "Constraint",
             "The navigation constraint F(x) = 0 of a problem (an ompl::base::Constraint in C++): x starts with the "
@@ -68,6 +138,8 @@ namespace cablenav::python
                          "n - co_dimension = motion_dimension.")
             .def_prop_ro("motion_dimension", [](const ConstraintHandle &h) { return h.c->motion().dimension(); },
                          "Number of motion coordinates y (the first entries of x).")
+            .def_prop_ro("motion", [](const ConstraintHandle &h) { return h.c->motion(); },
+                         "The motion map of the constraint (a copy).")
             .def_prop_ro("motion_names", [](const ConstraintHandle &h) { return h.c->motion().names(); },
                          "Names of the motion coordinates, e.g. [\"phi\", \"theta\"] or [\"alpha1\", \"alpha2\"].")
             .def_prop_ro("periodic", [](const ConstraintHandle &h) { return h.c->motion().periodicCoordinates(); },

@@ -46,6 +46,9 @@ namespace cablenav::python
             "fmin_i - f_lo (6), f_hi - fmax_i (6).");
         m.def("wrap_angle", &model::wrapAngle, "a"_a, "Wrap an angle (rad) to [-pi, pi).");
         m.def(
+            "wrap_angles", [](const Eigen::VectorXd &a) -> Eigen::VectorXd { return a.unaryExpr(&model::wrapAngle); },
+            "a"_a, "wrap_angle() of every entry of a vector (rad), (N,).");
+        m.def(
             "rotation",
             [](double phi, double theta, double sigma, const std::string &orientation) {
                 const Mat3 R = model::rotation(model::orientationFromString(orientation), phi, theta, sigma);

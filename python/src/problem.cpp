@@ -225,6 +225,8 @@ namespace cablenav::python
             .def_ro("check", &PathVerification::check)
             .def_ro("poses", &PathVerification::poses)
             .def_ro("first_violation_segment", &PathVerification::firstViolationSegment)
+            .def_ro("min_margin_segment", &PathVerification::minMarginSegment,
+                    "Segment of the smallest margin (check.min_margin_at is its parameter t).")
             .def_ro("length", &PathVerification::length, "Path length in the problem's cost metric.")
             .def_ro("motion_residual", &PathVerification::motionResidual,
                     "Largest distance of a pose from the motion constraint.")
@@ -253,13 +255,8 @@ namespace cablenav::python
         m.def(
             "step_costs",
             [](const Problem &pb, const PoseArray &poses) {
-                const std::vector<Pose> q = poseList(poses);
-                const double scale = problem::defaultPositionScale(pb);
-                Eigen::VectorXd c(static_cast<Eigen::Index>(q.empty() ? 0 : q.size() - 1));
-                for (std::size_t k = 1; k < q.size(); ++k)
-                    c[static_cast<Eigen::Index>(k - 1)] =
-                        problem::stepCost(pb.cost, pb.sphere.center, pb.sphere.radius, q[k - 1], q[k], scale);
-                return c;
+                const std::vector<double> c = problem::stepCosts(pb, poseList(poses));
+                return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(c.data(), static_cast<Eigen::Index>(c.size())));
             },
             "problem"_a, "poses"_a.noconvert(), "Cost of each step of a pose path, (K - 1,); their sum is path_length.");
         m.def(
@@ -285,7 +282,18 @@ namespace cablenav::python
               "Seed OMPL's random number generators (those created afterwards: call before building a context).");
         m.def("default_position_scale", &problem::defaultPositionScale, "problem"_a,
               "Length unit per ambient unit of the position coordinates (half the characteristic length).");
-        m.def("default_position_bound", &defaultPositionBound, "problem"_a,
+        m.def(
+            "motion_map",
+            [](const Problem &pb, const std::optional<double> &positionScale) {
+                const double scale = positionScale ? *positionScale : problem::defaultPositionScale(pb);
+                if (!(scale > 0) || !std::isfinite(scale))
+                    throw InputError("position_scale: expected a positive number, got " + fmt(scale));
+                return problem::makeMotionMap(pb, scale);
+            },
+            "problem"_a, "position_scale"_a = nb::none(),
+            "The motion map of a problem (slice at the start, sphere task, or free); position_scale defaults to "
+            "default_position_scale(problem).");
+        m.def("default_position_bound", &problem::defaultPositionBound, "problem"_a,
               "Default bound of the position coordinates (length unit).");
 
         nb::class_<PlanResult>(m, "PlanResult", "What one planning run produced, verified (see cablenav.plan()).")
@@ -316,9 +324,14 @@ namespace cablenav::python
             .def_prop_ro("space", [](const PlanningContext &c) { return problem::toString(c.spaceKind()); })
             .def_prop_ro("constrained", &PlanningContext::constrained)
             .def_prop_ro("position_bound", &PlanningContext::positionBound)
+            .def_prop_ro("motion_resolution", [](const PlanningContext &c) { return c.checker()->resolution(); },
+                         "Resolution of the context's pose-space motion checker (ambient units), the one solve() "
+                         "verifies its path with.")
             .def_prop_ro("charts", &PlanningContext::charts, "Charts of the atlas (0 for other spaces).")
             .def_prop_ro("problem", [](const PlanningContext &c) { return c.problem(); },
                          "A copy of the context's problem (start and goal of the current query).")
+            .def_prop_ro("motion", [](const PlanningContext &c) { return c.motion(); },
+                         "The context's motion map (a copy).")
             .def_prop_ro("motion_dimension", [](const PlanningContext &c) { return c.motion().dimension(); })
             .def_prop_ro("motion_names", [](const PlanningContext &c) { return c.motion().names(); })
             .def(

@@ -1,6 +1,7 @@
 #include "cablenav/problem/PathVerifier.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -15,12 +16,18 @@ namespace cablenav::problem
     {
         if (check.valid)
             return "";
-        std::ostringstream s;
-        s << "segment " << firstViolationSegment << " (t = " << check.firstViolationAt << ") at pose ("
-          << check.firstViolationPose.transpose() << "): "
-          << (check.firstViolationIndex < 0 ? "singular screw Jacobian" : model::marginName(check.firstViolationIndex))
-          << " <= 0";
-        return s.str();
+        auto g = [](double v) {
+            char buf[32];
+            std::snprintf(buf, sizeof buf, "%.6g", v);
+            return std::string(buf);
+        };
+        std::string pose;
+        for (int j = 0; j < 6; ++j)
+            pose += (j ? ", " : "") + g(check.firstViolationPose[j]);
+        return "segment " + std::to_string(firstViolationSegment) + " (t = " + g(check.firstViolationAt) +
+               ") at pose (" + pose + "): " +
+               (check.firstViolationIndex < 0 ? std::string("singular screw Jacobian")
+                                              : std::string(model::marginName(check.firstViolationIndex)) + " <= 0");
     }
 
     double stepCost(CostType cost, const Vec3 &c, double r, const Pose &a, const Pose &b, double positionScale)
@@ -71,7 +78,10 @@ namespace cablenav::problem
         for (std::size_t k = 1; k < poses.size(); ++k)
         {
             const bool wasValid = v.check.valid;
-            v.check.append(checker.checkPoses(poses[k - 1], poses[k], scanAll));
+            const manifold::SegmentCheck segment = checker.checkPoses(poses[k - 1], poses[k], scanAll);
+            if (k == 1 || segment.minMargin < v.check.minMargin)
+                v.minMarginSegment = k - 1;
+            v.check.append(segment);
             if (wasValid && !v.check.valid)
                 v.firstViolationSegment = k - 1;
             if (!v.check.valid && !scanAll)
@@ -153,5 +163,15 @@ namespace cablenav::problem
         for (const Pose &q : poses)
             out << q[0] << ',' << q[1] << ',' << q[2] << ',' << model::wrapAngle(q[3]) << ',' << q[4] << ','
                 << model::wrapAngle(q[5]) << '\n';
+    }
+
+    std::vector<double> stepCosts(const Problem &problem, const std::vector<Pose> &poses)
+    {
+        std::vector<double> costs(poses.empty() ? 0 : poses.size() - 1);
+        const double scale = defaultPositionScale(problem);
+        for (std::size_t k = 1; k < poses.size(); ++k)
+            costs[k - 1] =
+                stepCost(problem.cost, problem.sphere.center, problem.sphere.radius, poses[k - 1], poses[k], scale);
+        return costs;
     }
 }  // namespace cablenav::problem

@@ -16,6 +16,7 @@ namespace cablenav::problem
         manifold::SegmentCheck check;   ///< min margin (where), first violation (where), samples, violations
         std::size_t poses = 0;
         std::size_t firstViolationSegment = 0;  ///< segment index of the first violation (if any)
+        std::size_t minMarginSegment = 0;       ///< segment index of the smallest margin (check.minMarginAt is in it)
         double length = 0;              ///< path length in the problem's cost metric
         double motionResidual = 0;      ///< largest distance of a pose from the motion constraint
 
@@ -38,4 +39,7 @@ namespace cablenav::problem
     std::vector<Pose> readPathCsv(const std::string &file);
     /// \brief Write poses with the header x,y,z,phi,theta,sigma (full precision), angles wrapped.
     void writePathCsv(const std::string &file, const std::vector<Pose> &poses);
+
+    /// \brief Cost of each step of a pose path in the problem's metric, K - 1 values; their sum is pathLength().
+    std::vector<double> stepCosts(const Problem &problem, const std::vector<Pose> &poses);
 }  // namespace cablenav::problem

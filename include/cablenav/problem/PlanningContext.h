@@ -161,4 +161,7 @@ namespace cablenav::problem
     manifold::MotionMap makeMotionMap(const Problem &problem, double positionScale);
     /// \brief The clearance of a problem (file keys or defaults).
     manifold::Clearance makeClearance(const Problem &problem);
+    /// \brief Default bound of the position coordinates of a problem (length unit): positionBoundFactor times the
+    /// largest cable length limit.
+    double defaultPositionBound(const Problem &problem);
 }  // namespace cablenav::problem
