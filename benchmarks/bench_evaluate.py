@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Poses per second of the closed-form wrench-feasibility evaluation: cablenav.evaluate (the C++ loop,
-one thread) beside the same formula in plain vectorised numpy (cablenav.reference: batched np.linalg),
+one thread) beside the same formula in plain vectorised numpy (tests/python/reference.py: batched np.linalg),
 measured in one run on the same random poses.
 
     .venv/bin/python benchmarks/bench_evaluate.py [--n 1000000] [--problem FILE.cfg] [--repeat 3]
@@ -25,9 +25,11 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 import numpy as np  # noqa: E402
 
 import cablenav  # noqa: E402
-from cablenav import reference  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
+# the numpy oracle of the tests (tests/python/reference.py; not part of the package)
+sys.path.insert(0, str(HERE.parent / "tests" / "python"))
+import reference  # noqa: E402
 DEFAULT_PROBLEM = HERE / "problems" / "robot1_qs_qg.cfg"
 
 

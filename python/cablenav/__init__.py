@@ -21,8 +21,6 @@ from __future__ import annotations
 
 from typing import Union
 
-import numpy as np
-
 from . import _core
 from ._core import (
     MOTION_RESOLUTION,
@@ -51,6 +49,7 @@ from .planning import (
     Verification,
     plan,
     planner_names,
+    pose_array,
     set_log_level,
     space_names,
     verify_path,
@@ -124,17 +123,4 @@ def evaluate(problem: Union[Problem, HexapodModel], poses) -> Evaluation:
         model = problem
     else:
         raise TypeError(f"evaluate: expected a cablenav.Problem or cablenav.HexapodModel, got {type(problem).__name__}")
-    try:
-        q = np.asarray(poses, dtype=np.float64)
-    except (TypeError, ValueError) as e:
-        raise InputError(f"poses: expected an array of numbers of shape (N, 6) or (6,) ({e})") from None
-    if q.ndim == 1 and q.shape[0] == 6:
-        q = q.reshape(1, 6)
-    if q.ndim != 2 or q.shape[1] != 6:
-        raise InputError(
-            f"poses: expected an array of shape (N, 6) or (6,) (x, y, z, phi, theta, sigma), got shape {q.shape}"
-        )
-    if not np.isfinite(q).all():
-        row = int(np.flatnonzero(~np.isfinite(q).all(axis=1))[0])
-        raise InputError(f"poses: expected finite numbers, got {q[row].tolist()} in row {row}")
-    return _core.evaluate_poses(model, np.ascontiguousarray(q))
+    return _core.evaluate_poses(model, pose_array(poses, "poses", allow_empty=True))

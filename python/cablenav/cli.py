@@ -63,26 +63,10 @@ def _open_output(path: Optional[str]) -> TextIO:
 
 
 def read_poses_csv(path: str) -> np.ndarray:
-    """Read a poses CSV: the header ``x,y,z,phi,theta,sigma`` then one pose per line (blank lines and lines
-    starting with # are skipped). Raises InputError naming the file, the line and what was expected."""
-    from .planning import csv_records
-
-    header = ",".join(POSE_COLUMNS)
-    rows: List[List[float]] = []
-    for no, fields in csv_records(path, POSE_COLUMNS, "a poses CSV", "numbers"):
-        values = []
-        for name, tok in zip(POSE_COLUMNS, fields):
-            try:
-                v = float(tok)
-            except ValueError:
-                v = math.nan
-            if not math.isfinite(v):
-                raise _core.InputError(f"{path}: line {no}: column {name}: expected a finite number, got {tok!r}")
-            values.append(v)
-        rows.append(values)
-    if not rows:
-        raise _core.InputError(f"{path}: expected at least one pose after the header {header}, got none")
-    return np.array(rows, dtype=float).reshape(-1, 6)
+    """Read a poses CSV (the C++ reader of path files, problem::readPathCsv): the header ``x,y,z,phi,theta,sigma``
+    (any order, extra columns ignored) then one pose per line (blank lines and lines starting with # are
+    skipped). Raises InputError naming the file, the line and what was expected."""
+    return np.array(_core.read_path_csv(path), dtype=float).reshape(-1, 6)
 
 
 EVALUATE_COLUMNS = (
@@ -106,6 +90,35 @@ def write_evaluation_csv(out: TextIO, poses: np.ndarray, e) -> None:
 # ----------------------------------------------------------------------------------------------- evaluate
 
 
+# ---------------------------------------------------------------------------------- options shared by commands
+
+
+def _add_problem(p, help: str = "problem file") -> None:
+    p.add_argument("problem", metavar="PROBLEM.cfg", help=help)
+
+
+def _add_path(p, help: str) -> None:
+    p.add_argument("path", metavar="PATH.csv", help=help)
+
+
+def _add_image_output(p, help: str) -> None:
+    """--output OUT.png (required) and --dpi; checked by :func:`_check_image_output`."""
+    p.add_argument("--output", "-o", metavar="OUT.png", required=True, help=help)
+    p.add_argument("--dpi", type=int, default=120, help="resolution of the image (default 120)")
+
+
+def _check_image_output(command: str, args) -> None:
+    ext = os.path.splitext(args.output)[1].lower()
+    if ext not in (".png", ".svg", ".pdf"):
+        raise CliError(f"{command}: --output: expected a file name ending in .png, .svg or .pdf, got {args.output!r}")
+    if not 10 <= args.dpi <= 1200:
+        raise CliError(f"{command}: --dpi: expected an integer in [10, 1200], got {args.dpi}")
+
+
+def _add_grid_resolution(p, help: str) -> None:
+    p.add_argument("--resolution", "-n", type=_resolution, default=300, metavar="N", help=help)
+
+
 def add_evaluate(sub) -> argparse.ArgumentParser:
     p = sub.add_parser(
         "evaluate",
@@ -118,7 +131,7 @@ def add_evaluate(sub) -> argparse.ArgumentParser:
         "written with full precision (shortest round-trip decimal; inf / -inf where J is singular); "
         "feasible is 1 (wrench-feasible: every length and tension margin > 0) or 0.",
     )
-    p.add_argument("problem", metavar="PROBLEM.cfg", help="problem file ([problem] section: robot, load, limits)")
+    _add_problem(p, "problem file ([problem] section: robot, load, limits)")
     p.add_argument("--poses", metavar="POSES.csv", required=True, help="poses to evaluate (see below)")
     p.add_argument("--output", "-o", metavar="OUT.csv", help="output CSV (default: stdout)")
     p.set_defaults(run=run_evaluate)
@@ -176,7 +189,7 @@ def add_slice(sub) -> argparse.ArgumentParser:
         "the largest cable length limit (problem units). Progress goes to stderr for grids over "
         f"{200_000:,} poses; a one-line summary (fractions, output path) to stdout.",
     )
-    p.add_argument("problem", metavar="PROBLEM.cfg", help="problem file")
+    _add_problem(p)
     p.add_argument(
         "--vary",
         nargs=2,
@@ -184,9 +197,7 @@ def add_slice(sub) -> argparse.ArgumentParser:
         required=True,
         help="the two pose coordinates of the axes (horizontal, vertical), among: " + " ".join(POSE_COLUMNS),
     )
-    p.add_argument(
-        "--resolution", "-n", type=_resolution, default=300, metavar="N", help="grid points per axis (default 300)"
-    )
+    _add_grid_resolution(p, "grid points per axis (default 300)")
     p.add_argument(
         "--range",
         nargs=4,
@@ -195,8 +206,7 @@ def add_slice(sub) -> argparse.ArgumentParser:
         dest="ranges",
         help="grid ranges of A and B (default: see below)",
     )
-    p.add_argument("--output", "-o", metavar="OUT.png", required=True, help="image to write (PNG; .svg/.pdf work too)")
-    p.add_argument("--dpi", type=int, default=120, help="resolution of the image (default 120)")
+    _add_image_output(p, "image to write (PNG; .svg/.pdf work too)")
     p.set_defaults(run=run_slice)
     return p
 
@@ -217,11 +227,7 @@ def run_slice(args) -> int:
         for name, (lo, hi) in zip((a, b), ranges):
             if not lo < hi:
                 raise CliError(f"slice: --range: expected LO < HI for {name}, got {lo!r} {hi!r}")
-    ext = os.path.splitext(args.output)[1].lower()
-    if ext not in (".png", ".svg", ".pdf"):
-        raise CliError(f"slice: --output: expected a file name ending in .png, .svg or .pdf, got {args.output!r}")
-    if not 10 <= args.dpi <= 1200:
-        raise CliError(f"slice: --dpi: expected an integer in [10, 1200], got {args.dpi}")
+    _check_image_output("slice", args)
     problem = _core.load_problem(args.problem)
 
     total = args.resolution**2
@@ -342,7 +348,7 @@ def add_plan(sub) -> argparse.ArgumentParser:
         "planner parameters by their OMPL names (range, ...; atlas-astar / atlas-gbf: radius, epsilon, alpha, "
         "beta, max_charts, smoothing); they override the problem file's [space] and [planner] sections.",
     )
-    p.add_argument("problem", metavar="PROBLEM.cfg", help="problem file")
+    _add_problem(p)
     p.add_argument(
         "--planner",
         "-p",
@@ -386,7 +392,7 @@ def run_plan(args) -> int:
     sys.stderr.write(f"plan: {args.planner} on {problem.name}, time limit {args.time_limit:g} s\n")
     sys.stderr.flush()
     r = _core.solve(ctx, args.time_limit)
-    res = planning._plan_result(problem, r, ctx.chart_count if ctx.has_continuation else None)
+    res = planning._plan_result(ctx, r, ctx.chart_count if ctx.has_continuation else None)
 
     path_file = None
     if args.output is not None and res.solved and len(res.path):
@@ -424,8 +430,8 @@ def add_verify(sub) -> argparse.ArgumentParser:
         epilog="PATH.csv: the header x,y,z,phi,theta,sigma (extra columns ignored), then one pose per line. "
         "Margins are raw: the problem's length unit for the length margins, N for the tension margins.",
     )
-    p.add_argument("problem", metavar="PROBLEM.cfg", help="problem file")
-    p.add_argument("path", metavar="PATH.csv", help="the path (e.g. from 'cablenav plan --output')")
+    _add_problem(p)
+    _add_path(p, "the path (e.g. from 'cablenav plan --output')")
     p.add_argument(
         "--resolution",
         "-r",
@@ -466,20 +472,12 @@ def add_plot(sub) -> argparse.ArgumentParser:
         "blue, frontier charts marked with a red x, the path on top. --polar: Fig. 11's polar view of a (phi, "
         "theta) slice: theta as the radius, phi as the angle (the line theta = 0 becomes the centre point).",
     )
-    p.add_argument("problem", metavar="PROBLEM.cfg", help="problem file")
-    p.add_argument("path", metavar="PATH.csv", help="the path (header x,y,z,phi,theta,sigma)")
-    p.add_argument("--output", "-o", metavar="OUT.png", required=True, help="image to write (.png, .svg or .pdf)")
+    _add_problem(p)
+    _add_path(p, "the path (header x,y,z,phi,theta,sigma)")
+    _add_image_output(p, "image to write (.png, .svg or .pdf)")
     p.add_argument("--atlas", metavar="ATLAS.csv", help="draw this atlas (see below)")
     p.add_argument("--polar", action="store_true", help="polar view (theta radius, phi angle) of a (phi, theta) slice")
-    p.add_argument(
-        "--resolution",
-        "-n",
-        type=_resolution,
-        default=300,
-        metavar="N",
-        help="slice grid points per axis (default 300)",
-    )
-    p.add_argument("--dpi", type=int, default=120, help="resolution of the image (default 120)")
+    _add_grid_resolution(p, "slice grid points per axis (default 300)")
     p.set_defaults(run=run_plot)
     return p
 
@@ -487,11 +485,7 @@ def add_plot(sub) -> argparse.ArgumentParser:
 def run_plot(args) -> int:
     from . import planning, plots
 
-    ext = os.path.splitext(args.output)[1].lower()
-    if ext not in (".png", ".svg", ".pdf"):
-        raise CliError(f"plot: --output: expected a file name ending in .png, .svg or .pdf, got {args.output!r}")
-    if not 10 <= args.dpi <= 1200:
-        raise CliError(f"plot: --dpi: expected an integer in [10, 1200], got {args.dpi}")
+    _check_image_output("plot", args)
     problem = _core.load_problem(args.problem)
     poses = _core.read_path_csv(args.path)
     plane = planning.plane_names(problem)

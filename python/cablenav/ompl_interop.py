@@ -23,10 +23,9 @@ Importing this module imports ``ompl``; it raises ImportError when the package i
 
 from __future__ import annotations
 
-import math
 import os
 from dataclasses import dataclass, field
-from typing import Callable, List, Optional, Sequence, Union
+from typing import Callable, List, Optional, Union
 
 import numpy as np
 import ompl.base as ob
@@ -34,7 +33,7 @@ import ompl.geometric as og
 import ompl.util as ou
 
 from . import _core
-from .planning import Constraint, _as_problem
+from .planning import Constraint, _as_problem, param_map
 
 __all__ = ["NavigationConstraint", "NativeProjectionConstraint", "InteropProblem", "make_atlas_problem", "state_vector"]
 
@@ -133,20 +132,6 @@ class InteropProblem:
         return self.path_poses(path)
 
 
-def _periodic_copies(y: np.ndarray, periodic: Sequence[int], lo: np.ndarray, hi: np.ndarray) -> List[np.ndarray]:
-    copies = [y.copy()]
-    for j in periodic:
-        more = []
-        for c in copies:
-            for k in (-1, 1):
-                d = c.copy()
-                d[j] += 2 * math.pi * k
-                if lo[j] <= d[j] <= hi[j]:
-                    more.append(d)
-        copies.extend(more)
-    return copies
-
-
 def make_atlas_problem(
     problem: Union[object, str, os.PathLike[str]],
     planner: Union[None, str, Callable] = "rrtconnect",
@@ -196,7 +181,11 @@ def make_atlas_problem(
         ou.RNG.setSeed(int(seed) if int(seed) != 0 else 1)
         ou.setLogLevel(old)
 
-    c = Constraint(pb, manifold, position_bound=position_bound)
+    # the query as cablenav's own contexts see it (validated; start and goal lifted onto M+, the goal as every 2-pi
+    # copy of its periodic coordinates within the bounds), and the same constraint for OMPL 2.x
+    params = {} if position_bound is None else {"position_bound": position_bound}
+    ctx = _core.PlanningContext(pb, "rrtconnect:atlas", param_map(params), manifold)
+    c = Constraint(pb, ctx.constraint.formulation, ctx.constraint.position_scale, ctx.position_bound)
     adapter = (NativeProjectionConstraint if native_projection else NavigationConstraint)(c)
     n = c.ambient_dimension
     lo, hi = c.bounds()
@@ -231,17 +220,8 @@ def make_atlas_problem(
 
     ss.setStateValidityChecker(valid)
 
-    # start and goal on M+ (lift() raises InputError naming the margins of an infeasible pose); the goal as every
-    # 2-pi copy of its periodic coordinates within the bounds, as cablenav's own contexts do
-    x_start = c.lift(pb.start)
-    y_goal = np.asarray(c.lift(pb.goal))[: c.motion_dimension]
-    goal_ys = _periodic_copies(y_goal, c.periodic, lo, hi)
-    x_goals = []
-    for y in goal_ys:
-        q = c.pose(y)
-        x = np.asarray(c.lift(q)).copy()
-        x[: len(y)] = y  # the lifted copy keeps its own (shifted) motion coordinates
-        x_goals.append(x)
+    x_start = np.asarray(ctx.start_vector)
+    x_goals = [np.asarray(x) for x in ctx.goal_vectors]
 
     # (states made by allocState() belong to their Python objects, which delete them: never freeState() them,
     # and never wrap a state owned by OMPL, such as ProblemDefinition.getStartState(), which would be deleted twice)

@@ -98,16 +98,21 @@ def param_map(params: Mapping[str, object]) -> Dict[str, str]:
     return {str(k): _param_value(str(k), v) for k, v in params.items()}
 
 
-def _pose_array(path, what: str = "path") -> np.ndarray:
+def pose_array(poses, what: str = "path", allow_empty: bool = False) -> np.ndarray:
+    """Poses as a C-contiguous float64 (N, 6) array, as the C++ takes them: any array-like of shape (N, 6), or one
+    pose of shape (6,) as N = 1. Raises InputError naming ``what`` for other shapes, non-numbers, non-finite
+    values, and (unless ``allow_empty``) for no pose at all."""
     try:
-        q = np.asarray(path, dtype=np.float64)
+        q = np.asarray(poses, dtype=np.float64)
     except (TypeError, ValueError) as e:
-        raise InputError(f"{what}: expected an array of numbers of shape (K, 6) ({e})") from None
+        raise InputError(f"{what}: expected an array of numbers of shape (N, 6) or (6,) ({e})") from None
     if q.ndim == 1 and q.shape[0] == 6:
         q = q.reshape(1, 6)
     if q.ndim != 2 or q.shape[1] != 6:
-        raise InputError(f"{what}: expected an array of shape (K, 6) (x, y, z, phi, theta, sigma), got shape {q.shape}")
-    if len(q) == 0:
+        raise InputError(
+            f"{what}: expected an array of shape (N, 6) or (6,) (x, y, z, phi, theta, sigma), got shape {q.shape}"
+        )
+    if len(q) == 0 and not allow_empty:
         raise InputError(f"{what}: expected at least one pose, got none")
     if not np.isfinite(q).all():
         row = int(np.flatnonzero(~np.isfinite(q).all(axis=1))[0])
@@ -115,34 +120,10 @@ def _pose_array(path, what: str = "path") -> np.ndarray:
     return np.ascontiguousarray(q)
 
 
-def _wrap(a):
-    """Angles wrapped to [-pi, pi)."""
-    return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
-
-
-def _pose_steps(q: np.ndarray) -> np.ndarray:
-    """q[k+1] - q[k] with phi and sigma the short way round (as the verifier moves)."""
-    d = q[1:] - q[:-1]
-    d[:, 3] = _wrap(d[:, 3])
-    d[:, 5] = _wrap(d[:, 5])
-    return d
-
-
-def _segment_of(q: np.ndarray, t: float, pose: np.ndarray) -> int:
-    """The segment k whose point q[k] + t (q[k+1] - q[k]) is the given pose (the verifier reports t and the pose of
-    its smallest margin, not the segment)."""
-    if len(q) < 2:
-        return 0
-    d = _pose_steps(q)
-    cand = q[:-1] + t * d
-    gap = cand - pose
-    gap[:, 3] = _wrap(gap[:, 3])
-    gap[:, 5] = _wrap(gap[:, 5])
-    return int(np.argmin(np.abs(gap).max(axis=1)))
-
-
-def _fmt_pose(q) -> str:
-    return "(" + ", ".join(f"{float(v):.6g}" for v in q) + ")"
+def _wrap(a) -> np.ndarray:
+    """Angles wrapped to [-pi, pi) (model::wrapAngle), any shape."""
+    a = np.asarray(a, dtype=np.float64)
+    return _core.wrap_angles(a.ravel()).reshape(a.shape)
 
 
 # ------------------------------------------------------------------------------------------- verification
@@ -192,9 +173,9 @@ class Verification:
         return out
 
 
-def _verification(problem: Problem, q: np.ndarray, v, resolution: float) -> Verification:
+def _verification(v, resolution: float) -> Verification:
     c = v.check
-    seg = _segment_of(q, c.min_margin_at, np.asarray(c.min_margin_pose))
+    seg = int(v.min_margin_segment)
     if c.valid:
         fv = fvi = fvn = fvs = fvt = fva = fvp = None
     else:
@@ -204,8 +185,7 @@ def _verification(problem: Problem, q: np.ndarray, v, resolution: float) -> Veri
         fvi = int(c.first_violation_index)
         fvn = _core.margin_names()[fvi] if fvi >= 0 else "singular screw Jacobian"
         fvp = np.array(c.first_violation_pose)
-        what = f"{fvn} <= 0" if fvi >= 0 else fvn
-        fv = f"segment {fvs} (t = {fvt:.6g}) at pose {_fmt_pose(fvp)}: {what}"
+        fv = v.describe_violation()
     return Verification(
         feasible=bool(v.feasible),
         min_margin=float(c.min_margin),
@@ -253,12 +233,12 @@ def verify_path(problem: ProblemLike, path, resolution: Optional[float] = None) 
         ``violations``, ``samples``, ``length`` (in the problem's cost metric), ...
     """
     pb = _as_problem(problem)
-    q = _pose_array(path)
+    q = pose_array(path)
     r = _core.MOTION_RESOLUTION if resolution is None else float(resolution)
     if not (math.isfinite(r) and r > 0):
         raise InputError(f"resolution: expected a positive number, got {resolution!r}")
     v = _core.verify_path(pb, q, r, True)
-    return _verification(pb, q, v, r)
+    return _verification(v, r)
 
 
 # ----------------------------------------------------------------------------------------------- planning
@@ -298,10 +278,12 @@ class PlanResult:
         return {k: v for k, v in self.__dict__.items() if k not in ("path", "verification")}
 
 
-def _plan_result(pb: Problem, r, charts: Optional[int] = None) -> PlanResult:
+def _plan_result(ctx, r, charts: Optional[int] = None) -> PlanResult:
+    """The PlanResult of a solve() of the context ``ctx``; its verification ran at the resolution of the context's
+    motion checker."""
     path = np.array(r.path).reshape(-1, 6)
     nan = float("nan")
-    ver = _verification(pb, path, r.verification, _core.MOTION_RESOLUTION) if r.solved and len(path) else None
+    ver = _verification(r.verification, ctx.motion_resolution) if r.solved and len(path) else None
     return PlanResult(
         planner=r.planner,
         status=r.status,
@@ -379,7 +361,7 @@ def plan(
     _seed(seed)
     ctx = _core.PlanningContext(pb, str(planner), p)
     r = _core.solve(ctx, t)
-    return _plan_result(pb, r, ctx.chart_count if ctx.has_continuation else None)
+    return _plan_result(ctx, r, ctx.chart_count if ctx.has_continuation else None)
 
 
 # -------------------------------------------------------------------------------------------------- atlas
@@ -406,12 +388,13 @@ def plane_coordinates(problem: Problem, poses, unwrap: bool = False) -> np.ndarr
         raise InputError(
             f"{problem.name}: the motion ({problem.motion}, dimension {problem.motion_dimension}) is not 2-D"
         )
-    q = np.asarray(poses, dtype=float).reshape(-1, 6)
+    q = np.ascontiguousarray(np.asarray(poses, dtype=np.float64).reshape(-1, 6))
     if problem.motion == "sphere":
-        # Eq. 17: phi = alpha1 - pi, theta = pi/2 - alpha2 (exact on the task, also past the pole alpha2 = pi/2
-        # where the position alone no longer tells alpha1)
-        out = np.column_stack([q[:, 3] + np.pi, np.pi / 2 - q[:, 4]])
-        out[:, 0] = np.unwrap(out[:, 0]) if unwrap else _wrap(out[:, 0])
+        # (alpha1, alpha2) from the angles (Eq. 17, in the C++ motion map: also past the pole alpha2 = pi/2, where
+        # the position alone no longer tells alpha1); alpha1 comes wrapped
+        out = np.array(_core.motion_map(problem).coordinates_of(q)).reshape(len(q), -1)[:, :2]
+        if unwrap:
+            out[:, 0] = np.unwrap(out[:, 0])
         return out
     names = _core.pose_coordinate_names()
     i, j = names.index(plane[0]), names.index(plane[1])
@@ -690,12 +673,12 @@ class Planner:
         t = _check_time_limit(time_limit)
         if self._queries > 0 or start is not None or goal is not None:
             cur = self._ctx.problem
-            s = cur.start if start is None else _pose_array(start, "start")[0]
-            g = cur.goal if goal is None else _pose_array(goal, "goal")[0]
+            s = cur.start if start is None else pose_array(start, "start")[0]
+            g = cur.goal if goal is None else pose_array(goal, "goal")[0]
             self._ctx.set_query(s, g)
         r = _core.solve(self._ctx, t)
         self._queries += 1
-        return _plan_result(self._ctx.problem, r, self.charts if self._ctx.has_continuation else None)
+        return _plan_result(self._ctx, r, self.charts if self._ctx.has_continuation else None)
 
     def atlas(self) -> Atlas:
         """The continuation planner's atlas (raises InputError for other planners)."""
@@ -757,10 +740,10 @@ class Constraint(_core.Constraint):
         return super().pose(_vector(x, "x"))
 
     def lift(self, pose) -> np.ndarray:
-        return super().lift(_pose_array(pose, "pose")[0])
+        return super().lift(pose_array(pose, "pose")[0])
 
     def lift_failure(self, pose) -> str:
-        return super().lift_failure(_pose_array(pose, "pose")[0])
+        return super().lift_failure(pose_array(pose, "pose")[0])
 
 
 def _vector(x, what: str) -> np.ndarray:

@@ -15,7 +15,8 @@ from typing import Callable, Optional, Sequence, Tuple
 
 import numpy as np
 
-from . import _core
+from . import _core, _figures
+from ._figures import outside_legend
 
 __all__ = [
     "FEASIBLE",
@@ -324,19 +325,13 @@ def plot_slice(grid: SliceGrid, problem, fig=None):
         f"{held} (from the start pose), {len(xs)} × {len(ys)} poses",
         fontsize=11,
     )
-    ax.legend(
-        handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=9, frameon=False
-    )
+    outside_legend(ax, handles, fontsize=9)
     return fig
 
 
 def save_slice(grid: SliceGrid, problem, path, dpi: int = 120) -> None:
     """Draw a slice and write it as an image (format from the file name, PNG for .png)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    fig = plot_slice(grid, problem)
-    FigureCanvasAgg(fig)
-    fig.savefig(path, dpi=dpi)
+    save_figure(plot_slice(grid, problem), path, dpi)
 
 
 # ------------------------------------------------------------------------------------------ paths and atlases
@@ -353,18 +348,17 @@ _CABLE_COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564
 
 
 def sphere_poses(problem, a1, a2) -> np.ndarray:
-    """Poses (N, 6) of the sphere task (Eq. 17) at (alpha1, alpha2) pairs, sigma = 0 (vectorised
-    :meth:`SphereTask.pose`)."""
-    s = problem.sphere
+    """Poses (N, 6) of the sphere task (Eq. 17) at (alpha1, alpha2) pairs, sigma = 0 (the C++ motion map, phi
+    wrapped as :meth:`SphereTask.pose`)."""
+    from .planning import _wrap
+
     a1 = np.asarray(a1, dtype=float).ravel()
     a2 = np.asarray(a2, dtype=float).ravel()
-    q = np.zeros((a1.size, 6))
-    c = np.asarray(s.center, dtype=float)
-    q[:, 0] = c[0] + s.radius * np.cos(a2) * np.cos(a1)
-    q[:, 1] = c[1] + s.radius * np.cos(a2) * np.sin(a1)
-    q[:, 2] = c[2] - s.radius * np.sin(a2)
-    q[:, 3] = (a1 - math.pi + math.pi) % (2 * math.pi) - math.pi  # wrapped, as SphereTask.pose
-    q[:, 4] = math.pi / 2 - a2
+    motion = _core.motion_map(problem)
+    y = np.zeros((a1.size, motion.dimension))
+    y[:, 0], y[:, 1] = a1, a2
+    q = np.array(motion.poses(y)).reshape(-1, 6)
+    q[:, 3] = _wrap(q[:, 3])
     return q
 
 
@@ -583,14 +577,7 @@ def plot_path(
             fig = Figure(figsize=(10.5, 4.2), layout="constrained")
         ax = fig.add_subplot()
         handles = draw_tension_envelope(ax, problem, q)
-        ax.legend(
-            handles=handles,
-            loc="upper left",
-            bbox_to_anchor=(1.01, 1.0),
-            borderaxespad=0.0,
-            fontsize=8.5,
-            frameon=False,
-        )
+        outside_legend(ax, handles)
         fig.suptitle(f"{problem.name}: {problem.motion} motion of dimension {problem.motion_dimension}", fontsize=11)
         return fig
     if polar and plane != ("phi", "theta"):
@@ -700,16 +687,8 @@ def plot_path(
     view = "polar view, θ as radius" if polar else f"{len(grid.xs)} × {len(grid.ys)} poses"
     sa, sb = (_ANGLE_SYMBOLS.get(n, n.replace("alpha", "α")) for n in plane)
     ax.set_title(f"{problem.name}: {what} in ({sa}, {sb})\n{held}; {view}", fontsize=11, pad=14 if polar else 6)
-    ax.legend(
-        handles=handles,
-        loc="upper left",
-        bbox_to_anchor=(1.06 if polar else 1.01, 1.0),
-        borderaxespad=0.0,
-        fontsize=8.5,
-        frameon=False,
-    )
-    th = draw_tension_envelope(axt, problem, q)
-    axt.legend(handles=th, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8.5, frameon=False)
+    outside_legend(ax, handles, x=1.06 if polar else 1.01)
+    outside_legend(axt, draw_tension_envelope(axt, problem, q))
     return fig
 
 
@@ -735,7 +714,4 @@ def _fmt_plane(name: str, value: float, units: str) -> str:
 
 def save_figure(fig, path, dpi: int = 120) -> None:
     """Write a Figure (Agg canvas; format from the file name)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    FigureCanvasAgg(fig)
-    fig.savefig(path, dpi=dpi)
+    _figures.save_figure(fig, path, dpi)

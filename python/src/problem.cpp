@@ -313,12 +313,20 @@ namespace cablenav::python
                                     "pose-space motion validator. Reusable: set_query() keeps the atlas.")
             .def(
                 "__init__",
-                [](PlanningContext *self, const Problem &pb, const std::string &spec, const problem::ParamMap &params) {
-                    new (self) PlanningContext(pb, spec, params);  // errors: InputError (and ompl::Exception, translated)
+                [](PlanningContext *self, const Problem &pb, const std::string &spec, const problem::ParamMap &params,
+                   const std::optional<std::string> &manifold) {
+                    if (!manifold)
+                    {
+                        new (self) PlanningContext(pb, spec, params);  // errors: InputError (and ompl::Exception)
+                        return;
+                    }
+                    Problem other = pb;
+                    other.manifold = *manifold;
+                    new (self) PlanningContext(other, spec, params);
                 },
-                "problem"_a, "spec"_a, "params"_a = problem::ParamMap{},
-                 "Validate and build; raises InputError naming what is wrong (planner, space, parameter, start or "
-                 "goal).")
+                "problem"_a, "spec"_a, "params"_a = problem::ParamMap{}, "manifold"_a = nb::none(),
+                "Validate and build; raises InputError naming what is wrong (planner, space, parameter, start or "
+                "goal). manifold: \"reduced\" or \"full\" instead of the problem's manifold key.")
             .def_prop_ro("spec", &PlanningContext::spec)
             .def_prop_ro("planner_name", &PlanningContext::plannerName)
             .def_prop_ro("space", [](const PlanningContext &c) { return problem::toString(c.spaceKind()); })

@@ -94,9 +94,10 @@ namespace cablenav::problem
 
     std::vector<Pose> readPathCsv(const std::string &file)
     {
+        const std::string header = "x,y,z,phi,theta,sigma";
         std::ifstream in(file);
         if (!in)
-            throw InputError(file + ": cannot open the path file (expected a CSV with header x,y,z,phi,theta,sigma)");
+            throw InputError(file + ": cannot open the file (expected a poses CSV with the header " + header + ")");
         std::string line;
         int lineNo = 0;
         std::vector<int> column(6, -1);
@@ -105,10 +106,13 @@ namespace cablenav::problem
         while (std::getline(in, line))
         {
             ++lineNo;
+            if (lineNo == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0)
+                line.erase(0, 3);  // a UTF-8 byte order mark
             if (!line.empty() && line.back() == '\r')
                 line.pop_back();
-            if (line.find_first_not_of(" \t") == std::string::npos)
-                continue;
+            const auto first = line.find_first_not_of(" \t");
+            if (first == std::string::npos || line[first] == '#')
+                continue;  // blank lines and comments
             std::vector<std::string> cells;
             std::stringstream ss(line);
             std::string cell;
@@ -117,6 +121,8 @@ namespace cablenav::problem
                 const auto b = cell.find_first_not_of(" \t"), e = cell.find_last_not_of(" \t");
                 cells.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
             }
+            if (!line.empty() && line.back() == ',')
+                cells.emplace_back();
             if (column[0] < 0)
             {
                 ncols = cells.size();
@@ -128,8 +134,8 @@ namespace cablenav::problem
                 }
                 for (int j = 0; j < 6; ++j)
                     if (column[j] < 0)
-                        throw InputError(file + ": line " + std::to_string(lineNo) +
-                                         ": expected a header with the columns x,y,z,phi,theta,sigma, got \"" + line + "\"");
+                        throw InputError(file + ": line " + std::to_string(lineNo) + ": expected the header " +
+                                         header + " (any order, extra columns ignored), got \"" + line + "\"");
                 continue;
             }
             if (cells.size() != ncols)
@@ -148,9 +154,9 @@ namespace cablenav::problem
             poses.push_back(q);
         }
         if (column[0] < 0)
-            throw InputError(file + ": empty file (expected a CSV with header x,y,z,phi,theta,sigma)");
+            throw InputError(file + ": empty file (expected the header " + header + ")");
         if (poses.empty())
-            throw InputError(file + ": no poses after the header");
+            throw InputError(file + ": expected at least one pose after the header, got none");
         return poses;
     }
 

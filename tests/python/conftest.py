@@ -24,6 +24,13 @@ PROBLEMS = ROOT / "benchmarks" / "problems"
 ROBOT1 = PROBLEMS / "robot1_qs_qg.cfg"
 
 
+def pose_steps(q) -> np.ndarray:
+    """q[k+1] - q[k] with phi and sigma the short way round (as the verifier moves), (K - 1, 6)."""
+    d = np.diff(np.asarray(q, dtype=float).reshape(-1, 6), axis=0)
+    d[:, [3, 5]] = cablenav._core.wrap_angles(d[:, [3, 5]].ravel()).reshape(-1, 2)
+    return d
+
+
 @pytest.fixture
 def rng() -> np.random.Generator:
     """A seeded generator: every random test is deterministic."""

@@ -134,10 +134,10 @@ def test_missing_problem_file(tmp_path, robot1, cablenav_cli):
 
 BAD_CSV = {
     "wrong_header": ("x,y,z,phi,theta\n1,2,3,4,5\n", "line 1: expected the header x,y,z,phi,theta,sigma"),
-    "header_order": ("y,x,z,phi,theta,sigma\n1,2,3,4,5,6\n", "line 1: expected the header"),
-    "too_few_columns": (HEADER + "\n0,0,350,1,1,0\n0,0,350,1,1\n", "line 3: expected 6 comma-separated numbers"),
-    "too_many_columns": (HEADER + "\n0,0,350,1,1,0,7\n", "line 2: expected 6 comma-separated numbers"),
-    "non_number": (HEADER + "\n0,0,350,abc,1,0\n", "line 2: column phi: expected a finite number, got 'abc'"),
+    "missing_column": ("x,y,z,phi,theta,psi\n1,2,3,4,5,6\n", "line 1: expected the header"),
+    "too_few_columns": (HEADER + "\n0,0,350,1,1,0\n0,0,350,1,1\n", "line 3: expected 6 comma-separated values"),
+    "too_many_columns": (HEADER + "\n0,0,350,1,1,0,7\n", "line 2: expected 6 comma-separated values"),
+    "non_number": (HEADER + "\n0,0,350,abc,1,0\n", "line 2: column phi: expected a finite number, got \"abc\""),
     "empty_field": (HEADER + "\n0,0,,1,1,0\n", "line 2: column z: expected a finite number"),
     "nan": (HEADER + "\n0,0,350,1,nan,0\n", "line 2: column theta: expected a finite number"),
     "no_rows": (HEADER + "\n", "expected at least one pose"),
@@ -169,6 +169,14 @@ def test_poses_csv_tolerates_blank_lines_comments_and_spaces(tmp_path, robot1):
     src = tmp_path / "ok.csv"
     src.write_text("# poses\n x , y, z,phi,theta,sigma\n\n 0, 0, 350, -2.3, 1.6, 0.5\n# end\n")
     np.testing.assert_array_equal(cli.read_poses_csv(str(src)), [[0, 0, 350, -2.3, 1.6, 0.5]])
+
+
+def test_poses_csv_columns_by_name(tmp_path):
+    # one reader for poses and paths (problem::readPathCsv): columns found by name, extra columns ignored
+    src = tmp_path / "named.csv"
+    src.write_text("\ufeffsigma,theta,phi,note,z,y,x\n0.5,1.6,-2.3,7,350,2,1\n")
+    np.testing.assert_array_equal(cli.read_poses_csv(str(src)), [[1, 2, 350, -2.3, 1.6, 0.5]])
+    np.testing.assert_array_equal(cli.read_poses_csv(str(src)), cablenav._core.read_path_csv(str(src)))
 
 
 def test_missing_poses_csv(tmp_path, cablenav_cli):

@@ -10,7 +10,7 @@ import pytest
 
 import cablenav
 from cablenav import planning
-from conftest import ROBOT1, ROBOT1_NOPATH, ROBOT2_Q1_Q2, ROBOT2_Q2_Q3, assert_one_line_error, parse_json_line
+from conftest import ROBOT1, ROBOT1_NOPATH, ROBOT2_Q1_Q2, ROBOT2_Q2_Q3, assert_one_line_error, parse_json_line, pose_steps
 
 PLAN_FIELDS = {
     "problem",
@@ -61,7 +61,7 @@ def test_plan_prints_json_and_writes_the_path(robot1_planned, robot1):
     assert (np.abs(q[:, [3, 5]]) <= math.pi).all()  # angles wrapped
     np.testing.assert_allclose(q[0], robot1.start, atol=1e-9)
     # consecutive poses close: the path the verifier checked
-    steps = np.abs(planning._pose_steps(q))
+    steps = np.abs(pose_steps(q))
     assert steps.max() <= cablenav.OUTPUT_STEP * (1 + 1e-9)
     # full precision: verifying the file gives exactly the reported numbers
     v = cablenav.verify_path(robot1, q)

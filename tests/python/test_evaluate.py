@@ -1,4 +1,4 @@
-"""cablenav.evaluate against the independent numpy formulation (cablenav.reference), and its input checks."""
+"""cablenav.evaluate against the independent numpy formulation (reference.py, the tests' oracle), and its input checks."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import cablenav
-from cablenav import reference
+import reference
 from conftest import PROBLEMS
 
 FIELDS_N6 = ("lengths", "f0", "fmin", "fmax")

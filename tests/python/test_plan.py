@@ -10,7 +10,7 @@ import pytest
 
 import cablenav
 from cablenav import _core, planning
-from conftest import ROBOT1, ROBOT1_NOPATH, ROBOT2_Q1_Q2, ROBOT2_Q2_Q3
+from conftest import ROBOT1, ROBOT1_NOPATH, ROBOT2_Q1_Q2, ROBOT2_Q2_Q3, pose_steps
 
 
 def wrapped_gap(a, b) -> float:
@@ -34,7 +34,7 @@ def assert_verified_path(problem, r):
     assert v.min_margin == pytest.approx(r.min_margin) and v.length == pytest.approx(r.length)
     assert v.motion_residual < 1e-6  # on the slice / on the sphere
     # densified: consecutive poses close (ambient units: rad; positions / position scale)
-    steps = np.abs(planning._pose_steps(r.path))
+    steps = np.abs(pose_steps(r.path))
     scale = _core.default_position_scale(problem)
     assert max(steps[:, 3:].max(), steps[:, :3].max() / scale) <= cablenav.OUTPUT_STEP * (1 + 1e-9)
 
@@ -98,6 +98,16 @@ def test_naive_discretisation_returns_a_false_path():
     # (closed-form checks along every motion) finds no exact solution in the same time
     r2 = cablenav.plan(ROBOT1_NOPATH, "rrtconnect:pointwise", time_limit=1, seed=1)
     assert not r2.solved and not r2.verified
+
+
+def test_reported_resolution_is_the_one_the_path_was_verified_at(robot1):
+    """solve() verifies at the context's motion resolution (a motion_resolution parameter changes it): the result
+    reports that one, and verify_path at it gives the same samples."""
+    r = cablenav.plan(robot1, "atlas-gbf", seed=1, motion_resolution=0.05)
+    assert r.verified and r.verification.resolution == 0.05
+    v = cablenav.verify_path(robot1, r.path, resolution=0.05)
+    assert v.samples == r.samples and v.min_margin == r.min_margin
+    assert cablenav.Planner(robot1, "atlas-gbf", seed=1).plan().verification.resolution == cablenav.MOTION_RESOLUTION
 
 
 def test_seed_makes_runs_repeatable():

@@ -46,10 +46,13 @@ def test_sphere_poses_match_the_sphere_task():
     q = plots.sphere_poses(p, a1, a2)
     for k in range(len(a1)):
         np.testing.assert_allclose(q[k], p.sphere.pose(a1[k], a2[k]), atol=1e-12)
-    # picture-plane coordinates invert Eq. 17 (also past the pole, where the position alone is ambiguous)
+    # picture-plane coordinates invert Eq. 17 (also at the pole, where the position alone does not tell alpha1)
     np.testing.assert_allclose(planning.plane_coordinates(p, q), np.column_stack([a1, a2]), atol=1e-12)
-    past = plots.sphere_poses(p, [0.55], [1.7])
-    np.testing.assert_allclose(planning.plane_coordinates(p, past), [[0.55, 1.7]], atol=1e-12)
+    pole = plots.sphere_poses(p, [0.55], [math.pi / 2])
+    np.testing.assert_allclose(planning.plane_coordinates(p, pole), [[0.55, math.pi / 2]], atol=1e-12)
+    # the motion map of the C++ (Eq. 17 once): the same poses, and its inverse
+    motion = cablenav._core.motion_map(p)
+    np.testing.assert_allclose(motion.pose([0.55, 0.75]), p.sphere.pose(0.55, 0.75))
 
 
 def test_plane_of_each_motion(robot1):

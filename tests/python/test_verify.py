@@ -138,10 +138,10 @@ def test_cli_verify_accepts_extra_columns(robot1, tmp_path, cablenav_cli):
 @pytest.mark.parametrize(
     "text, expected",
     [
-        ("a,b\n1,2\n", "expected a header with the columns x,y,z,phi,theta,sigma"),
+        ("a,b\n1,2\n", "line 1: expected the header x,y,z,phi,theta,sigma"),
         (HEADER + "\n1,2,3\n", "line 2: expected 6 comma-separated values"),
         (HEADER + "\n1,2,3,x,5,6\n", "line 2: column phi: expected a finite number"),
-        (HEADER + "\n", "no poses after the header"),
+        (HEADER + "\n", "expected at least one pose after the header"),
         ("", "empty file"),
     ],
 )

@@ -34,8 +34,9 @@ namespace cablenav::problem
     double stepCost(CostType cost, const Vec3 &sphereCenter, double sphereRadius, const Pose &a, const Pose &b,
                     double positionScale);
 
-    /// \brief Read a path file: header x,y,z,phi,theta,sigma (extra columns ignored), one pose per line.
-    /// Throws InputError naming the file, the line and what was expected.
+    /// \brief Read a poses / path CSV: the header x,y,z,phi,theta,sigma (in any order, extra columns ignored), then
+    /// one pose per line; blank lines and lines starting with # are skipped. Throws InputError naming the file,
+    /// the line and what was expected.
     std::vector<Pose> readPathCsv(const std::string &file);
     /// \brief Write poses with the header x,y,z,phi,theta,sigma (full precision), angles wrapped.
     void writePathCsv(const std::string &file, const std::vector<Pose> &poses);

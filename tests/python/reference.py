@@ -3,7 +3,8 @@
 Written from the spec, independently of the C++ (which uses E⁻¹ and J⁻¹ E⁻¹ J⁻ᵀ): here the shape E is moved
 to the base frame (Eq. 21) and ``v_ii = sqrt((B⁻¹)_ii)`` of ``B = Jᵀ E J`` is read off the inverse of
 ``Lᵀ J`` (``E = L Lᵀ``), all vectorised over N poses with batched ``np.linalg`` calls. The tests check
-:func:`cablenav.evaluate` against it and ``benchmarks/bench_evaluate.py`` times it beside the C++ loop. It
+:func:`cablenav.evaluate` against it (a test oracle: it lives in tests/python, not in the package) and
+``benchmarks/bench_evaluate.py`` times it beside the C++ loop. It
 allocates and is slower; use :func:`cablenav.evaluate` for real work.
 """
 
