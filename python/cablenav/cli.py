@@ -125,7 +125,8 @@ def add_evaluate(sub) -> argparse.ArgumentParser:
         help="closed-form wrench-feasibility evaluation of poses from a CSV",
         description="Evaluate the poses of a CSV file with the closed-form wrench-feasibility test of the "
         "problem's robot and load (the loop runs in C++).",
-        epilog="POSES.csv: the header x,y,z,phi,theta,sigma, then one pose per line (length unit of the problem, "
+        epilog="POSES.csv: the header x,y,z,phi,theta,sigma (any order, extra columns ignored), then one pose per "
+        "line (length unit of the problem, "
         "angles in rad); blank lines and lines starting with # are skipped. Output CSV columns: the six pose "
         "columns, l1..l6, fmin1..fmin6, fmax1..fmax6, min_margin, feasible (one header line). Numbers are "
         "written with full precision (shortest round-trip decimal; inf / -inf where J is singular); "
@@ -167,14 +168,19 @@ def _finite_float(text: str) -> float:
     return v
 
 
-def _resolution(text: str) -> int:
+def _int_in(text: str, lo: int, hi: int, interval: str) -> int:
+    """An integer lo <= v < hi; argparse's error names ``interval`` otherwise."""
     try:
         v = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 2, got {text!r}") from None
-    if not 2 <= v <= 4000:
-        raise argparse.ArgumentTypeError(f"expected an integer in [2, 4000], got {text!r}")
+        v = None
+    if v is None or not lo <= v < hi:
+        raise argparse.ArgumentTypeError(f"expected an integer in {interval}, got {text!r}")
     return v
+
+
+def _resolution(text: str) -> int:
+    return _int_in(text, 2, 4001, "[2, 4000]")
 
 
 def add_slice(sub) -> argparse.ArgumentParser:
@@ -288,13 +294,7 @@ def _positive_float(text: str) -> float:
 
 
 def _seed_value(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer in [0, 2^32), got {text!r}") from None
-    if not 0 <= v < 2**32:
-        raise argparse.ArgumentTypeError(f"expected an integer in [0, 2^32), got {text!r}")
-    return v
+    return _int_in(text, 0, 2**32, "[0, 2^32)")
 
 
 def _param(text: str):

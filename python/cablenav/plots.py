@@ -265,43 +265,10 @@ def plot_slice(grid: SliceGrid, problem, fig=None):
         inside[label] = (u, v, in_slice)
         ms = 14 if marker == "*" else 9
         # the start's circle above the goal's larger star: both stay visible where they coincide
-        ax.plot(
-            u,
-            v,
-            marker=marker,
-            ms=ms,
-            mfc="white",
-            mec="black",
-            mew=1.6,
-            ls="none",
-            zorder=4.5 if label == "start" else 4,
-        )
-        ax.annotate(
-            label,
-            (u, v),
-            xytext=offset,
-            textcoords="offset points",
-            ha="left" if offset[0] > 0 else "right",
-            va="bottom" if offset[1] > 0 else "top",
-            fontsize=11,
-            fontweight="bold",
-            zorder=6,
-            bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85),
-        )
+        _mark_end(ax, (u, v), label, marker, ms, 1.6, 4.5 if label == "start" else 4, offset, 6)
         where = f"{_fmt_coord(a, u, units)}, {_fmt_coord(b, v, units)}"
-        handles.append(
-            Line2D(
-                [],
-                [],
-                marker=marker,
-                ms=ms - 2,
-                mfc="white",
-                mec="black",
-                mew=1.5,
-                ls="none",
-                label=f"{label} ({where})" + ("" if in_slice else ",\n  off the slice: other coordinates differ"),
-            )
-        )
+        off = "" if in_slice else ",\n  off the slice: other coordinates differ"
+        handles.append(_end_handle(marker, ms - 2, f"{label} ({where})" + off))
     if len(inside) == 2 and all(s[2] for s in inside.values()):
         (u0, v0, _), (u1, v1, _) = inside["start"], inside["goal"]
         ax.plot([u0, u1], [v0, v1], color="black", lw=1.0, ls=(0, (4, 3)), zorder=3)
@@ -327,6 +294,30 @@ def plot_slice(grid: SliceGrid, problem, fig=None):
     )
     outside_legend(ax, handles, fontsize=9)
     return fig
+
+
+def _mark_end(ax, uv, label: str, marker: str, ms: float, mew: float, zorder: float, offset, text_zorder: float) -> None:
+    """The start or goal: a white marker at uv, its label in a white box ``offset`` points away."""
+    ax.plot(uv[0], uv[1], marker=marker, ms=ms, mfc="white", mec="black", mew=mew, ls="none", zorder=zorder)
+    ax.annotate(
+        label,
+        (uv[0], uv[1]),
+        xytext=offset,
+        textcoords="offset points",
+        ha="left" if offset[0] > 0 else "right",
+        va="bottom" if offset[1] > 0 else "top",
+        fontsize=11,
+        fontweight="bold",
+        zorder=text_zorder,
+        bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85),
+    )
+
+
+def _end_handle(marker: str, ms: float, label: str):
+    """The legend entry of a start / goal marker."""
+    from matplotlib.lines import Line2D
+
+    return Line2D([], [], marker=marker, ms=ms, mfc="white", mec="black", mew=1.5, ls="none", label=label)
 
 
 def save_slice(grid: SliceGrid, problem, path, dpi: int = 120) -> None:
@@ -608,43 +599,10 @@ def plot_path(
     ends = {"start": (xy[0], "o"), "goal": (xy[-1], "*")}
     for label, (uv, marker) in ends.items():
         ms = 15 if marker == "*" else 10
-        ax.plot(
-            uv[0],
-            uv[1],
-            marker=marker,
-            ms=ms,
-            mfc="white",
-            mec="black",
-            mew=1.7,
-            ls="none",
-            zorder=7 if label == "start" else 6,
-        )
-        ax.annotate(
-            label,
-            (uv[0], uv[1]),
-            xytext=(-10, -10) if label == "start" else (10, 10),
-            textcoords="offset points",
-            ha="right" if label == "start" else "left",
-            va="top" if label == "start" else "bottom",
-            fontsize=11,
-            fontweight="bold",
-            zorder=8,
-            bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85),
-        )
+        offset = (-10, -10) if label == "start" else (10, 10)
+        _mark_end(ax, uv, label, marker, ms, 1.7, 7 if label == "start" else 6, offset, 8)
         where = ", ".join(f"{_fmt_plane(n, v, units)}" for n, v in zip(plane, uv))
-        handles.append(
-            Line2D(
-                [],
-                [],
-                marker=marker,
-                ms=ms - 3,
-                mfc="white",
-                mec="black",
-                mew=1.5,
-                ls="none",
-                label=f"{label} ({where})",
-            )
-        )
+        handles.append(_end_handle(marker, ms - 3, f"{label} ({where})"))
 
     a, b = plane
     if polar:

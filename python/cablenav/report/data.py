@@ -87,13 +87,18 @@ def _statistics_script() -> Optional[str]:
     return shutil.which("ompl_benchmark_statistics")
 
 
-def _check_log(path: str) -> None:
-    """A readable text file that starts like an OMPL benchmark log (an ``Experiment NAME`` line near the top)."""
-    expected = "an OMPL benchmark log (from cablenav_benchmark)"
+def _check_file(path: str, expected: str) -> None:
+    """InputError unless ``path`` is an existing file (``expected``: what it should be, for the message)."""
     if not os.path.exists(path):
         raise _input_error(f"{path}: no such file (expected {expected})")
     if os.path.isdir(path):
         raise _input_error(f"{path}: is a directory (expected {expected})")
+
+
+def _check_log(path: str) -> None:
+    """A readable text file that starts like an OMPL benchmark log (an ``Experiment NAME`` line near the top)."""
+    expected = "an OMPL benchmark log (from cablenav_benchmark)"
+    _check_file(path, expected)
     try:
         with open(path, encoding="utf-8", errors="strict") as f:
             head = [f.readline() for _ in range(3)]
@@ -298,10 +303,7 @@ def _cpu_summary(cpuinfo: Optional[str]) -> str:
 
 def _open_database(db: str) -> sqlite3.Connection:
     expected = "a Planner Arena SQLite database (made with 'ompl_benchmark_statistics' or make_database)"
-    if not os.path.exists(db):
-        raise _input_error(f"{db}: no such file (expected {expected})")
-    if os.path.isdir(db):
-        raise _input_error(f"{db}: is a directory (expected {expected})")
+    _check_file(db, expected)
     try:
         with open(db, "rb") as f:
             magic = f.read(16)
