@@ -1,10 +1,7 @@
 /// \file
 /// cablenav._core.run_benchmark: the C++ benchmark runner (problem/Benchmark.h) for `cablenav bench`.
 
-#include <nanobind/nanobind.h>
-#include <nanobind/stl/function.h>
-#include <nanobind/stl/string.h>
-#include <nanobind/stl/vector.h>
+#include "bindings.h"
 
 #include "cablenav/problem/Benchmark.h"
 

@@ -14,6 +14,17 @@
 #include <nanobind/eigen/dense.h>
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
+// every binding file sees the same type casters (a std type converted in one file and not another breaks at run
+// time, e.g. std::bad_cast from nb::cast<std::string>)
+#include <nanobind/stl/array.h>
+#include <nanobind/stl/filesystem.h>
+#include <nanobind/stl/function.h>
+#include <nanobind/stl/map.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/pair.h>
+#include <nanobind/stl/shared_ptr.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
 
 #include "cablenav/manifold/NavigationConstraint.h"
 #include "cablenav/model/Types.h"

@@ -6,8 +6,6 @@
 #include <map>
 #include <string>
 
-#include <nanobind/stl/string.h>
-
 #include <ompl/util/Console.h>
 #include <ompl/util/Exception.h>
 
@@ -35,7 +33,6 @@ namespace cablenav::python
             std::fflush(stderr);
         }
     };
-
 
     void bind_errors(nb::module_ &m)
     {

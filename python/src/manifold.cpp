@@ -6,11 +6,6 @@
 #include <string>
 #include <utility>
 
-#include <nanobind/stl/optional.h>
-#include <nanobind/stl/pair.h>
-#include <nanobind/stl/string.h>
-#include <nanobind/stl/vector.h>
-
 #include "ConstraintTiming.h"
 #include "bindings.h"
 #include "cablenav/Errors.h"

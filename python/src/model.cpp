@@ -6,10 +6,6 @@
 #include <string>
 #include <vector>
 
-#include <nanobind/stl/optional.h>
-#include <nanobind/stl/string.h>
-#include <nanobind/stl/vector.h>
-
 #include "bindings.h"
 #include "cablenav/Errors.h"
 #include "cablenav/model/Evaluate.h"

@@ -5,10 +5,6 @@
 #include <string>
 #include <vector>
 
-#include <nanobind/stl/map.h>
-#include <nanobind/stl/string.h>
-#include <nanobind/stl/vector.h>
-
 #include "bindings.h"
 #include "cablenav/manifold/MotionMap.h"
 #include "cablenav/planning/ContinuationPlanner.h"

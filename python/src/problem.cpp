@@ -10,14 +10,6 @@
 #include <string>
 #include <vector>
 
-#include <nanobind/stl/filesystem.h>
-#include <nanobind/stl/map.h>
-#include <nanobind/stl/optional.h>
-#include <nanobind/stl/pair.h>
-#include <nanobind/stl/shared_ptr.h>
-#include <nanobind/stl/string.h>
-#include <nanobind/stl/vector.h>
-
 #include "bindings.h"
 #include "cablenav/Errors.h"
 #include "cablenav/manifold/PoseMotionChecker.h"

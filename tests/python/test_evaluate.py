@@ -178,3 +178,10 @@ def test_singular_pose_gives_infinite_tension_margins_not_nan(robot1):
     assert not e.feasible[0]
     assert not np.isnan(e.margins).any()
     assert np.isneginf(e.margins[0, 12:]).all() or abs(e.det_j[0]) < 1e-6
+
+
+def test_the_numpy_oracle_is_not_part_of_the_package():
+    import importlib.util
+
+    assert importlib.util.find_spec("cablenav.reference") is None
+    assert reference.__file__.endswith("tests/python/reference.py")

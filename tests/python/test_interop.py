@@ -59,6 +59,21 @@ def test_make_atlas_problem_structure(robot1):
         ompl_interop.make_atlas_problem(robot1, planner="warp")
 
 
+def test_make_atlas_problem_takes_the_query_from_a_planning_context(robot1):
+    """Start, goal copies and bounds are the C++ planning context's, in either formulation."""
+    for manifold in ("reduced", "full"):
+        ip = ompl_interop.make_atlas_problem(robot1, planner=None, manifold=manifold)
+        ctx = cablenav._core.PlanningContext(robot1, "rrtconnect:atlas", {}, manifold)
+        assert ip.constraint.formulation == ctx.constraint.formulation == manifold
+        np.testing.assert_array_equal(ip.start_vector, ctx.start_vector)
+        assert len(ip.goal_vectors) == len(ctx.goal_vectors) == 3
+        for x, y in zip(ip.goal_vectors, ctx.goal_vectors):
+            np.testing.assert_array_equal(x, y)
+            assert ip.constraint.is_valid(x)
+    with pytest.raises(cablenav.InputError, match="manifold"):
+        ompl_interop.make_atlas_problem(robot1, planner=None, manifold="bent")
+
+
 def test_rrtconnect_solves_robot1_and_the_path_verifies(robot1):
     ip = ompl_interop.make_atlas_problem(ROBOT1, planner="rrtconnect", seed=1)
     status = ip.solve(60.0)  # a bound, not an expectation: ~0.3 s here

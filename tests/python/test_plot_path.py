@@ -52,7 +52,7 @@ def test_sphere_poses_match_the_sphere_task():
     np.testing.assert_allclose(planning.plane_coordinates(p, pole), [[0.55, math.pi / 2]], atol=1e-12)
     # the motion map of the C++ (Eq. 17 once): the same poses, and its inverse
     motion = cablenav._core.motion_map(p)
-    np.testing.assert_allclose(motion.pose([0.55, 0.75]), p.sphere.pose(0.55, 0.75))
+    np.testing.assert_allclose(motion.pose(np.array([0.55, 0.75])), p.sphere.pose(0.55, 0.75))
 
 
 def test_plane_of_each_motion(robot1):
