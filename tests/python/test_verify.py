@@ -50,8 +50,12 @@ def test_straight_segment_qs_qg_is_infeasible(robot1):
     assert v.violations > 0 and v.samples > v.violations and v.poses == 2
     assert v.first_violation_segment == 0 and 0 < v.first_violation_t < 1
     assert v.first_violation_at == pytest.approx(v.first_violation_t)
-    assert v.first_violation.startswith("segment 0 (t = ") and v.first_violation.endswith("<= 0")
     assert v.first_violation_name in cablenav.margin_names()
+    # the description (the C++ verifier's, as the CLI prints it) names segment, t, pose and margin
+    pose = ", ".join(f"{x:.6g}" for x in v.first_violation_pose)
+    assert v.first_violation == (
+        f"segment 0 (t = {v.first_violation_t:.6g}) at pose ({pose}): {v.first_violation_name} <= 0"
+    )
     # the first violation pose is on the straight segment (phi the short way round) and infeasible there
     d = robot1.goal - robot1.start
     d[3] = cablenav.wrap_angle(d[3])
