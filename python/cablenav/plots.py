@@ -64,15 +64,16 @@ def classify(evaluation) -> np.ndarray:
 
 
 def default_range(problem, name: str, base: Optional[np.ndarray] = None) -> Tuple[float, float]:
-    """Default grid range of a pose coordinate: [-π, π] for φ and σ, [0, π] for θ, and base ± the largest
-    cable length limit for a position (base: the problem's start)."""
+    """Default grid range of a pose coordinate: [-π, π] for φ and σ, [0, π] for θ, and base ± the planners' position
+    bound (:func:`cablenav._core.default_position_bound`: the largest cable length limit) for a position (base: the
+    problem's start)."""
     j = _core.pose_coordinate_names().index(name)
     if name in ("phi", "sigma"):
         return (-math.pi, math.pi)
     if name == "theta":
         return (0.0, math.pi)
     centre = float((problem.start if base is None else base)[j])
-    reach = float(np.max(problem.length_limits[:, 1]))
+    reach = float(_core.default_position_bound(problem))
     return (centre - reach, centre + reach)
 
 
