@@ -392,7 +392,7 @@ def run_plan(args) -> int:
     sys.stderr.write(f"plan: {args.planner} on {problem.name}, time limit {args.time_limit:g} s\n")
     sys.stderr.flush()
     r = _core.solve(ctx, args.time_limit)
-    res = planning._plan_result(ctx, r, ctx.chart_count if ctx.has_continuation else None)
+    res = planning._plan_result(r, ctx.chart_count if ctx.has_continuation else None)
 
     path_file = None
     if args.output is not None and res.solved and len(res.path):

@@ -173,7 +173,7 @@ class Verification:
         return out
 
 
-def _verification(v, resolution: float) -> Verification:
+def _verification(v) -> Verification:
     c = v.check
     seg = int(v.min_margin_segment)
     if c.valid:
@@ -208,7 +208,7 @@ def _verification(v, resolution: float) -> Verification:
         length=float(v.length),
         poses=int(v.poses),
         motion_residual=float(v.motion_residual),
-        resolution=float(resolution),
+        resolution=float(v.resolution),
     )
 
 
@@ -217,7 +217,9 @@ def verify_path(problem: ProblemLike, path, resolution: Optional[float] = None) 
 
     Every straight segment between consecutive poses (phi, sigma the short way round) is checked with the
     closed-form wrench-feasibility margins, with adaptive steps of at most ``resolution`` ambient units (rad, or
-    position / position scale; default :data:`cablenav.MOTION_RESOLUTION`), every infeasible sample counted.
+    position / position scale; default: the problem's ``space.motion_resolution``, else
+    :data:`cablenav.MOTION_RESOLUTION`), every infeasible sample counted; ``resolution`` of the result is the one
+    used.
 
     Parameters
     ----------
@@ -234,11 +236,10 @@ def verify_path(problem: ProblemLike, path, resolution: Optional[float] = None) 
     """
     pb = _as_problem(problem)
     q = pose_array(path)
-    r = _core.MOTION_RESOLUTION if resolution is None else float(resolution)
-    if not (math.isfinite(r) and r > 0):
+    r = None if resolution is None else float(resolution)
+    if r is not None and not (math.isfinite(r) and r > 0):
         raise InputError(f"resolution: expected a positive number, got {resolution!r}")
-    v = _core.verify_path(pb, q, r, True)
-    return _verification(v, r)
+    return _verification(_core.verify_path(pb, q, r, True))
 
 
 # ----------------------------------------------------------------------------------------------- planning
@@ -278,12 +279,11 @@ class PlanResult:
         return {k: v for k, v in self.__dict__.items() if k not in ("path", "verification")}
 
 
-def _plan_result(ctx, r, charts: Optional[int] = None) -> PlanResult:
-    """The PlanResult of a solve() of the context ``ctx``; its verification ran at the resolution of the context's
-    motion checker."""
+def _plan_result(r, charts: Optional[int] = None) -> PlanResult:
+    """The PlanResult of a solve(); its verification reports the resolution it ran at (the context's)."""
     path = np.array(r.path).reshape(-1, 6)
     nan = float("nan")
-    ver = _verification(r.verification, ctx.motion_resolution) if r.solved and len(path) else None
+    ver = _verification(r.verification) if r.solved and len(path) else None
     return PlanResult(
         planner=r.planner,
         status=r.status,
@@ -361,7 +361,7 @@ def plan(
     _seed(seed)
     ctx = _core.PlanningContext(pb, str(planner), p)
     r = _core.solve(ctx, t)
-    return _plan_result(ctx, r, ctx.chart_count if ctx.has_continuation else None)
+    return _plan_result(r, ctx.chart_count if ctx.has_continuation else None)
 
 
 # -------------------------------------------------------------------------------------------------- atlas
@@ -678,7 +678,7 @@ class Planner:
             self._ctx.set_query(s, g)
         r = _core.solve(self._ctx, t)
         self._queries += 1
-        return _plan_result(self._ctx, r, self.charts if self._ctx.has_continuation else None)
+        return _plan_result(r, self.charts if self._ctx.has_continuation else None)
 
     def atlas(self) -> Atlas:
         """The continuation planner's atlas (raises InputError for other planners)."""

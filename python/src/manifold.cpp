@@ -13,6 +13,7 @@
 #include "cablenav/manifold/NavigationConstraint.h"
 #include "cablenav/problem/PlanningContext.h"
 #include "cablenav/problem/ProblemFile.h"
+#include "cablenav/problem/TaskSpace.h"
 
 namespace nb = nanobind;
 using namespace nb::literals;
