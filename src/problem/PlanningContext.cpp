@@ -254,9 +254,4 @@ namespace cablenav::problem
             return space_->as<ob::AtlasStateSpace>()->getChartCount();
         return 0;
     }
-
-    double defaultPositionBound(const Problem &problem)
-    {
-        return magic::positionBoundFactor * problem.model->limits().lengthHi.maxCoeff();
-    }
 }  // namespace cablenav::problem
