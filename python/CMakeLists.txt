@@ -18,8 +18,16 @@ find_package(nanobind CONFIG REQUIRED)
 nanobind_add_module(_core
   NB_STATIC          # libnanobind linked in: one self-contained extension
   STABLE_ABI         # abi3 where the interpreter allows it (Python >= 3.12); ignored otherwise
-  src/core.cpp
-  src/benchmark.cpp)
+  src/module.cpp
+  src/convert.cpp
+  src/errors.cpp
+  src/model.cpp
+  src/manifold.cpp
+  src/planning.cpp
+  src/problem.cpp
+  src/benchmark.cpp
+  ${PROJECT_SOURCE_DIR}/benchmarks/ConstraintTiming.cpp)
+target_include_directories(_core PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
 target_link_libraries(_core PRIVATE cablenav::problem)
 
 install(TARGETS _core LIBRARY DESTINATION cablenav COMPONENT python)

@@ -15,7 +15,8 @@ from typing import Callable, Optional, Sequence, Tuple
 
 import numpy as np
 
-from . import _core
+from . import _core, _figures
+from ._figures import outside_legend
 
 __all__ = [
     "FEASIBLE",
@@ -63,15 +64,16 @@ def classify(evaluation) -> np.ndarray:
 
 
 def default_range(problem, name: str, base: Optional[np.ndarray] = None) -> Tuple[float, float]:
-    """Default grid range of a pose coordinate: [-π, π] for φ and σ, [0, π] for θ, and base ± the largest
-    cable length limit for a position (base: the problem's start)."""
+    """Default grid range of a pose coordinate: [-π, π] for φ and σ, [0, π] for θ, and base ± the planners' position
+    bound (:func:`cablenav._core.default_position_bound`: the largest cable length limit) for a position (base: the
+    problem's start)."""
     j = _core.pose_coordinate_names().index(name)
     if name in ("phi", "sigma"):
         return (-math.pi, math.pi)
     if name == "theta":
         return (0.0, math.pi)
     centre = float((problem.start if base is None else base)[j])
-    reach = float(np.max(problem.length_limits[:, 1]))
+    reach = float(_core.default_position_bound(problem))
     return (centre - reach, centre + reach)
 
 
@@ -264,43 +266,10 @@ def plot_slice(grid: SliceGrid, problem, fig=None):
         inside[label] = (u, v, in_slice)
         ms = 14 if marker == "*" else 9
         # the start's circle above the goal's larger star: both stay visible where they coincide
-        ax.plot(
-            u,
-            v,
-            marker=marker,
-            ms=ms,
-            mfc="white",
-            mec="black",
-            mew=1.6,
-            ls="none",
-            zorder=4.5 if label == "start" else 4,
-        )
-        ax.annotate(
-            label,
-            (u, v),
-            xytext=offset,
-            textcoords="offset points",
-            ha="left" if offset[0] > 0 else "right",
-            va="bottom" if offset[1] > 0 else "top",
-            fontsize=11,
-            fontweight="bold",
-            zorder=6,
-            bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85),
-        )
+        _mark_end(ax, (u, v), label, marker, ms, 1.6, 4.5 if label == "start" else 4, offset, 6)
         where = f"{_fmt_coord(a, u, units)}, {_fmt_coord(b, v, units)}"
-        handles.append(
-            Line2D(
-                [],
-                [],
-                marker=marker,
-                ms=ms - 2,
-                mfc="white",
-                mec="black",
-                mew=1.5,
-                ls="none",
-                label=f"{label} ({where})" + ("" if in_slice else ",\n  off the slice: other coordinates differ"),
-            )
-        )
+        off = "" if in_slice else ",\n  off the slice: other coordinates differ"
+        handles.append(_end_handle(marker, ms - 2, f"{label} ({where})" + off))
     if len(inside) == 2 and all(s[2] for s in inside.values()):
         (u0, v0, _), (u1, v1, _) = inside["start"], inside["goal"]
         ax.plot([u0, u1], [v0, v1], color="black", lw=1.0, ls=(0, (4, 3)), zorder=3)
@@ -324,19 +293,37 @@ def plot_slice(grid: SliceGrid, problem, fig=None):
         f"{held} (from the start pose), {len(xs)} × {len(ys)} poses",
         fontsize=11,
     )
-    ax.legend(
-        handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=9, frameon=False
-    )
+    outside_legend(ax, handles, fontsize=9)
     return fig
+
+
+def _mark_end(ax, uv, label: str, marker: str, ms: float, mew: float, zorder: float, offset, text_zorder: float) -> None:
+    """The start or goal: a white marker at uv, its label in a white box ``offset`` points away."""
+    ax.plot(uv[0], uv[1], marker=marker, ms=ms, mfc="white", mec="black", mew=mew, ls="none", zorder=zorder)
+    ax.annotate(
+        label,
+        (uv[0], uv[1]),
+        xytext=offset,
+        textcoords="offset points",
+        ha="left" if offset[0] > 0 else "right",
+        va="bottom" if offset[1] > 0 else "top",
+        fontsize=11,
+        fontweight="bold",
+        zorder=text_zorder,
+        bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85),
+    )
+
+
+def _end_handle(marker: str, ms: float, label: str):
+    """The legend entry of a start / goal marker."""
+    from matplotlib.lines import Line2D
+
+    return Line2D([], [], marker=marker, ms=ms, mfc="white", mec="black", mew=1.5, ls="none", label=label)
 
 
 def save_slice(grid: SliceGrid, problem, path, dpi: int = 120) -> None:
     """Draw a slice and write it as an image (format from the file name, PNG for .png)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    fig = plot_slice(grid, problem)
-    FigureCanvasAgg(fig)
-    fig.savefig(path, dpi=dpi)
+    save_figure(plot_slice(grid, problem), path, dpi)
 
 
 # ------------------------------------------------------------------------------------------ paths and atlases
@@ -353,18 +340,17 @@ _CABLE_COLOURS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564
 
 
 def sphere_poses(problem, a1, a2) -> np.ndarray:
-    """Poses (N, 6) of the sphere task (Eq. 17) at (alpha1, alpha2) pairs, sigma = 0 (vectorised
-    :meth:`SphereTask.pose`)."""
-    s = problem.sphere
+    """Poses (N, 6) of the sphere task (Eq. 17) at (alpha1, alpha2) pairs, sigma = 0 (the C++ motion map, phi
+    wrapped as :meth:`SphereTask.pose`)."""
+    from .planning import _wrap
+
     a1 = np.asarray(a1, dtype=float).ravel()
     a2 = np.asarray(a2, dtype=float).ravel()
-    q = np.zeros((a1.size, 6))
-    c = np.asarray(s.center, dtype=float)
-    q[:, 0] = c[0] + s.radius * np.cos(a2) * np.cos(a1)
-    q[:, 1] = c[1] + s.radius * np.cos(a2) * np.sin(a1)
-    q[:, 2] = c[2] - s.radius * np.sin(a2)
-    q[:, 3] = (a1 - math.pi + math.pi) % (2 * math.pi) - math.pi  # wrapped, as SphereTask.pose
-    q[:, 4] = math.pi / 2 - a2
+    motion = _core.motion_map(problem)
+    y = np.zeros((a1.size, motion.dimension))
+    y[:, 0], y[:, 1] = a1, a2
+    q = np.array(motion.poses(y)).reshape(-1, 6)
+    q[:, 3] = _wrap(q[:, 3])
     return q
 
 
@@ -583,14 +569,7 @@ def plot_path(
             fig = Figure(figsize=(10.5, 4.2), layout="constrained")
         ax = fig.add_subplot()
         handles = draw_tension_envelope(ax, problem, q)
-        ax.legend(
-            handles=handles,
-            loc="upper left",
-            bbox_to_anchor=(1.01, 1.0),
-            borderaxespad=0.0,
-            fontsize=8.5,
-            frameon=False,
-        )
+        outside_legend(ax, handles)
         fig.suptitle(f"{problem.name}: {problem.motion} motion of dimension {problem.motion_dimension}", fontsize=11)
         return fig
     if polar and plane != ("phi", "theta"):
@@ -621,43 +600,10 @@ def plot_path(
     ends = {"start": (xy[0], "o"), "goal": (xy[-1], "*")}
     for label, (uv, marker) in ends.items():
         ms = 15 if marker == "*" else 10
-        ax.plot(
-            uv[0],
-            uv[1],
-            marker=marker,
-            ms=ms,
-            mfc="white",
-            mec="black",
-            mew=1.7,
-            ls="none",
-            zorder=7 if label == "start" else 6,
-        )
-        ax.annotate(
-            label,
-            (uv[0], uv[1]),
-            xytext=(-10, -10) if label == "start" else (10, 10),
-            textcoords="offset points",
-            ha="right" if label == "start" else "left",
-            va="top" if label == "start" else "bottom",
-            fontsize=11,
-            fontweight="bold",
-            zorder=8,
-            bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85),
-        )
+        offset = (-10, -10) if label == "start" else (10, 10)
+        _mark_end(ax, uv, label, marker, ms, 1.7, 7 if label == "start" else 6, offset, 8)
         where = ", ".join(f"{_fmt_plane(n, v, units)}" for n, v in zip(plane, uv))
-        handles.append(
-            Line2D(
-                [],
-                [],
-                marker=marker,
-                ms=ms - 3,
-                mfc="white",
-                mec="black",
-                mew=1.5,
-                ls="none",
-                label=f"{label} ({where})",
-            )
-        )
+        handles.append(_end_handle(marker, ms - 3, f"{label} ({where})"))
 
     a, b = plane
     if polar:
@@ -700,16 +646,8 @@ def plot_path(
     view = "polar view, θ as radius" if polar else f"{len(grid.xs)} × {len(grid.ys)} poses"
     sa, sb = (_ANGLE_SYMBOLS.get(n, n.replace("alpha", "α")) for n in plane)
     ax.set_title(f"{problem.name}: {what} in ({sa}, {sb})\n{held}; {view}", fontsize=11, pad=14 if polar else 6)
-    ax.legend(
-        handles=handles,
-        loc="upper left",
-        bbox_to_anchor=(1.06 if polar else 1.01, 1.0),
-        borderaxespad=0.0,
-        fontsize=8.5,
-        frameon=False,
-    )
-    th = draw_tension_envelope(axt, problem, q)
-    axt.legend(handles=th, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8.5, frameon=False)
+    outside_legend(ax, handles, x=1.06 if polar else 1.01)
+    outside_legend(axt, draw_tension_envelope(axt, problem, q))
     return fig
 
 
@@ -735,7 +673,4 @@ def _fmt_plane(name: str, value: float, units: str) -> str:
 
 def save_figure(fig, path, dpi: int = 120) -> None:
     """Write a Figure (Agg canvas; format from the file name)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    FigureCanvasAgg(fig)
-    fig.savefig(path, dpi=dpi)
+    _figures.save_figure(fig, path, dpi)

@@ -1,6 +1,7 @@
 #include "cablenav/problem/PathVerifier.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -14,12 +15,18 @@ namespace cablenav::problem
     {
         if (check.valid)
             return "";
-        std::ostringstream s;
-        s << "segment " << firstViolationSegment << " (t = " << check.firstViolationAt << ") at pose ("
-          << check.firstViolationPose.transpose() << "): "
-          << (check.firstViolationIndex < 0 ? "singular screw Jacobian" : model::marginName(check.firstViolationIndex))
-          << " <= 0";
-        return s.str();
+        auto g = [](double v) {
+            char buf[32];
+            std::snprintf(buf, sizeof buf, "%.6g", v);
+            return std::string(buf);
+        };
+        std::string pose;
+        for (int j = 0; j < 6; ++j)
+            pose += (j ? ", " : "") + g(check.firstViolationPose[j]);
+        return "segment " + std::to_string(firstViolationSegment) + " (t = " + g(check.firstViolationAt) +
+               ") at pose (" + pose + "): " +
+               (check.firstViolationIndex < 0 ? std::string("singular screw Jacobian")
+                                              : std::string(model::marginName(check.firstViolationIndex)) + " <= 0");
     }
 
     PathVerification verifyPath(const TaskSpace &task, const std::vector<Pose> &poses, bool scanAll)
@@ -72,9 +79,10 @@ namespace cablenav::problem
 
     std::vector<Pose> readPathCsv(const std::string &file)
     {
+        const std::string header = "x,y,z,phi,theta,sigma";
         std::ifstream in(file);
         if (!in)
-            throw InputError(file + ": cannot open the path file (expected a CSV with header x,y,z,phi,theta,sigma)");
+            throw InputError(file + ": cannot open the file (expected a poses CSV with the header " + header + ")");
         std::string line;
         int lineNo = 0;
         std::vector<int> column(6, -1);
@@ -83,10 +91,13 @@ namespace cablenav::problem
         while (std::getline(in, line))
         {
             ++lineNo;
+            if (lineNo == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0)
+                line.erase(0, 3);  // a UTF-8 byte order mark
             if (!line.empty() && line.back() == '\r')
                 line.pop_back();
-            if (line.find_first_not_of(" \t") == std::string::npos)
-                continue;
+            const auto first = line.find_first_not_of(" \t");
+            if (first == std::string::npos || line[first] == '#')
+                continue;  // blank lines and comments
             std::vector<std::string> cells;
             std::stringstream ss(line);
             std::string cell;
@@ -95,6 +106,8 @@ namespace cablenav::problem
                 const auto b = cell.find_first_not_of(" \t"), e = cell.find_last_not_of(" \t");
                 cells.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
             }
+            if (!line.empty() && line.back() == ',')
+                cells.emplace_back();
             if (column[0] < 0)
             {
                 ncols = cells.size();
@@ -106,8 +119,8 @@ namespace cablenav::problem
                 }
                 for (int j = 0; j < 6; ++j)
                     if (column[j] < 0)
-                        throw InputError(file + ": line " + std::to_string(lineNo) +
-                                         ": expected a header with the columns x,y,z,phi,theta,sigma, got \"" + line + "\"");
+                        throw InputError(file + ": line " + std::to_string(lineNo) + ": expected the header " +
+                                         header + " (any order, extra columns ignored), got \"" + line + "\"");
                 continue;
             }
             if (cells.size() != ncols)
@@ -126,9 +139,9 @@ namespace cablenav::problem
             poses.push_back(q);
         }
         if (column[0] < 0)
-            throw InputError(file + ": empty file (expected a CSV with header x,y,z,phi,theta,sigma)");
+            throw InputError(file + ": empty file (expected the header " + header + ")");
         if (poses.empty())
-            throw InputError(file + ": no poses after the header");
+            throw InputError(file + ": expected at least one pose after the header, got none");
         return poses;
     }
 
@@ -141,5 +154,14 @@ namespace cablenav::problem
         for (const Pose &q : poses)
             out << q[0] << ',' << q[1] << ',' << q[2] << ',' << model::wrapAngle(q[3]) << ',' << q[4] << ','
                 << model::wrapAngle(q[5]) << '\n';
+    }
+
+    std::vector<double> stepCosts(const Problem &problem, const std::vector<Pose> &poses)
+    {
+        const model::PoseCost cost = TaskSpace(problem).cost();
+        std::vector<double> costs(poses.empty() ? 0 : poses.size() - 1);
+        for (std::size_t k = 1; k < poses.size(); ++k)
+            costs[k - 1] = cost(poses[k - 1], poses[k]);
+        return costs;
     }
 }  // namespace cablenav::problem

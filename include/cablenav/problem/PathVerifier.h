@@ -41,9 +41,14 @@ namespace cablenav::problem
     /// \brief Cost of a pose path in the problem's metric (so3: rad, euclidean: pose units, great-circle: length).
     double pathLength(const Problem &problem, const std::vector<Pose> &poses);
 
-    /// \brief Read a path file: header x,y,z,phi,theta,sigma (extra columns ignored), one pose per line.
-    /// Throws InputError naming the file, the line and what was expected.
+    /// \brief Read a poses / path CSV: the header x,y,z,phi,theta,sigma (in any order, extra columns ignored), then
+    /// one pose per line; blank lines and lines starting with # are skipped. Throws InputError naming the file,
+    /// the line and what was expected.
     std::vector<Pose> readPathCsv(const std::string &file);
     /// \brief Write poses with the header x,y,z,phi,theta,sigma (full precision), angles wrapped.
     void writePathCsv(const std::string &file, const std::vector<Pose> &poses);
+
+    /// \brief Cost of each step of a pose path in the problem's metric (its task space's cost), K - 1 values; their
+    /// sum is pathLength().
+    std::vector<double> stepCosts(const Problem &problem, const std::vector<Pose> &poses);
 }  // namespace cablenav::problem
