@@ -583,7 +583,40 @@ def add_report(sub) -> argparse.ArgumentParser:
     return p
 
 
-COMMANDS: Sequence[Callable] = (add_evaluate, add_slice, add_plan, add_verify, add_plot, add_bench, add_report)
+
+
+def add_params(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "params",
+        help="list the parameters of a planner and space",
+        description="List the parameters that apply to PLANNER:SPACE (default: every declared cablenav parameter): "
+        "qualified name, type, default, range and meaning. owner.name always addresses one parameter; a bare name "
+        "is accepted when only one owner has it.",
+    )
+    p.add_argument("spec", nargs="?", help='"planner:space" or atlas-astar / atlas-gbf (see cablenav plan)')
+    p.add_argument("--format", choices=("table", "json", "markdown"), default="table", help="output format")
+    p.set_defaults(run=run_params)
+    return p
+
+
+def run_params(args) -> int:
+    rows = _core.parameters_for(args.spec) if args.spec else _core.declared_parameters()
+    if args.format == "json":
+        print_json(rows)
+        return 0
+    if args.format == "markdown":
+        print("| parameter | default | range | meaning |")
+        print("|---|---|---|---|")
+        for r in rows:
+            print(f"| `{r['qualified_name']}` | {r['default']} | {r['range']} | {r['doc']} |")
+        return 0
+    width = max(len(r["qualified_name"]) for r in rows)
+    for r in rows:
+        print(f"{r['qualified_name']:<{width}}  {r['type']:<7}  default {r['default']}  in {r['range'] or '-'}  {r['doc']}")
+    return 0
+
+
+COMMANDS: Sequence[Callable] = (add_evaluate, add_slice, add_plan, add_verify, add_plot, add_bench, add_report, add_params)
 
 
 def build_parser() -> ArgumentParser:

@@ -15,6 +15,7 @@
 #include "cablenav/manifold/PoseMotionChecker.h"
 #include "cablenav/model/Pose.h"
 #include "cablenav/planning/ContinuationPlanner.h"
+#include "cablenav/problem/Parameters.h"
 #include "cablenav/problem/PathVerifier.h"
 #include "cablenav/problem/Planning.h"
 #include "cablenav/problem/PlanningContext.h"
@@ -279,6 +280,26 @@ namespace cablenav::python
         m.def("planner_names", &problem::plannerNames,
               "Planner names: atlas-astar, atlas-gbf (the continuation planner) and OMPL's geometric planners.");
         m.def("space_names", &problem::spaceNames, "Space names accepted after \"planner:\".");
+        auto infos = [](const std::vector<problem::ParameterInfo> &table) {
+            std::vector<std::map<std::string, std::string>> out;
+            for (const auto &p : table)
+                out.push_back({{"owner", p.owner},
+                               {"name", p.name},
+                               {"qualified_name", p.qualifiedName()},
+                               {"type", problem::toString(p.type)},
+                               {"default", p.defaultValue},
+                               {"range", p.range},
+                               {"doc", p.doc}});
+            return out;
+        };
+        m.def(
+            "parameters_for", [infos](const std::string &spec) { return infos(problem::parametersFor(spec)); },
+            "spec"_a,
+            "The parameters that apply to a planner on a space (dicts: owner, name, qualified_name, type, default, "
+            "range, doc), OMPL planner parameters included.");
+        m.def(
+            "declared_parameters", [infos]() { return infos(problem::declaredParameters()); },
+            "cablenav's own declared parameters (owners problem, space, continuation).");
         m.def("seed_random", &problem::seedRandom, "seed"_a,
               "Seed OMPL's random number generators (those created afterwards: call before building a context).");
         m.def("default_position_scale", &problem::defaultPositionScale, "problem"_a,
