@@ -31,10 +31,16 @@ add_library(cablenav_model
   src/model/Feasibility.cpp
   src/model/Evaluate.cpp
   src/model/SphereTask.cpp
-  src/model/PoseCost.cpp)
+  src/model/PoseCost.cpp
+  src/model/ArbKinematics.cpp
+  src/model/DetJCertificate.cpp)
 target_include_directories(cablenav_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(cablenav_model PUBLIC Eigen3::Eigen)
+# Arb (Debian libflint-arb-dev): ball arithmetic for the rigorous enclosures (ArbKinematics, DetJCertificate)
+find_library(ARB_LIBRARY NAMES flint-arb arb REQUIRED)
+find_library(FLINT_LIBRARY NAMES flint REQUIRED)
+target_link_libraries(cablenav_model PUBLIC ${ARB_LIBRARY} ${FLINT_LIBRARY})
 add_library(cablenav::model ALIAS cablenav_model)
 
 # manifold: the navigation constraints (OMPL base), motion constraints, pose-space motion checks
@@ -68,7 +74,9 @@ add_library(cablenav_problem
   src/problem/PlanningContext.cpp
   src/problem/PathVerifier.cpp
   src/problem/Planning.cpp
-  src/problem/Benchmark.cpp)
+  src/problem/Benchmark.cpp
+  src/problem/PrecheckedPlanner.cpp
+  src/problem/Corridor.cpp)
 target_compile_definitions(cablenav_problem PRIVATE CABLENAV_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cablenav_problem PUBLIC cablenav_planning PRIVATE Boost::program_options)
 add_library(cablenav::problem ALIAS cablenav_problem)

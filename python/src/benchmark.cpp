@@ -3,6 +3,7 @@
 
 #include <nanobind/nanobind.h>
 #include <nanobind/stl/function.h>
+#include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
@@ -18,7 +19,7 @@ namespace cablenav::python
         m.def(
             "run_benchmark",
             [](const std::string &config, const std::string &output, double timeLimit, int runCount,
-               const std::function<void(const std::string &)> &progress) {
+               const std::function<void(const std::string &)> &progress, std::optional<bool> precheck) {
                 const problem::Problem pb = problem::loadBenchmarkConfig(config);
                 problem::BenchmarkRequest req = problem::benchmarkRequest(pb);
                 if (!output.empty())
@@ -27,6 +28,8 @@ namespace cablenav::python
                     req.timeLimit = timeLimit;
                 if (runCount > 0)
                     req.runCount = static_cast<unsigned int>(runCount);
+                if (precheck)
+                    req.precheck = precheck;
                 // planning runs in OMPL's benchmark threads: release the GIL, take it back for each progress line
                 nb::gil_scoped_release release;
                 return problem::runBenchmark(pb, req, [&](const std::string &line) {
@@ -36,8 +39,10 @@ namespace cablenav::python
                 });
             },
             "config"_a, "output"_a = "", "time_limit"_a = 0.0, "run_count"_a = 0, "progress"_a = nb::none(),
+            "precheck"_a = nb::none(),
             "Run the benchmark of a configuration file ([benchmark], [planner] sections); one OMPL log per space.\n"
-            "output / time_limit / run_count override the file's values when given. Returns the log files.");
+            "output / time_limit / run_count override the file's values when given; precheck (None: the file's\n"
+            "[space] precheck, else off) tries the det J sign certificate before each run. Returns the log files.");
         m.def("version", &problem::version, "cablenav's version (C++ library).");
     }
 }  // namespace cablenav::python

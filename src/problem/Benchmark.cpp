@@ -16,6 +16,7 @@
 #include "cablenav/Errors.h"
 #include "cablenav/problem/Planning.h"
 #include "cablenav/problem/PlanningContext.h"
+#include "cablenav/problem/PrecheckedPlanner.h"
 
 #ifndef CABLENAV_VERSION
 #define CABLENAV_VERSION "0.0.0"
@@ -142,10 +143,19 @@ namespace cablenav::problem
         {
             PlanningContext ctx(config, specs.front());
             const std::string space = toString(kind);
+            const bool precheck = request.precheck ? *request.precheck
+                                                   : (config.sections.count("space.precheck") ? ctx.precheck() : false);
             ompl::tools::Benchmark bench(*ctx.setup(), config.name + " [" + space + "]");
             for (const auto &spec : specs)
-                bench.addPlanner(spec == specs.front() ? ctx.setup()->getPlanner() : ctx.makePlanner(spec));
+            {
+                ob::PlannerPtr planner = spec == specs.front() ? ctx.setup()->getPlanner() : ctx.makePlanner(spec);
+                if (precheck)
+                    planner = std::make_shared<PrecheckedPlanner>(planner, config.model, ctx.problem().start,
+                                                                  ctx.problem().goal);
+                bench.addPlanner(planner);
+            }
             bench.addExperimentParameter("problem", "STRING", config.name);
+            bench.addExperimentParameter("precheck", "BOOLEAN", precheck ? "1" : "0");
             bench.addExperimentParameter("space", "STRING", space);
             bench.addExperimentParameter("cablenav_version", "STRING", version());
 
@@ -171,9 +181,17 @@ namespace cablenav::problem
                 std::string status = "Timeout";
                 if (auto it = run.find("status ENUM"); it != run.end())
                     status = ob::PlannerStatus(static_cast<ob::PlannerStatus::StatusType>(std::stoi(it->second))).asString();
-                const auto *cp = dynamic_cast<const planning::ContinuationPlanner *>(planner.get());
-                if (cp != nullptr && cp->provedInfeasible())
+                const ob::Planner *searched = planner.get();
+                bool certified = false;
+                if (const auto *pc = dynamic_cast<const PrecheckedPlanner *>(searched))
+                {
+                    certified = pc->provedInfeasible();
+                    searched = pc->inner().get();
+                }
+                const auto *cp = dynamic_cast<const planning::ContinuationPlanner *>(searched);
+                if (certified || (cp != nullptr && cp->provedInfeasible()))
                     status = "Infeasible";
+                run["det J certificate BOOLEAN"] = certified ? "1" : "0";
                 std::size_t charts = cp != nullptr ? cp->chartCount() : ctx.charts();
                 bool verified = false;
                 std::ostringstream line;
@@ -196,7 +214,7 @@ namespace cablenav::problem
                 if (progress)
                 {
                     line << "[" << runIndex << "/" << totalRuns << "] " << config.name << " " << planner->getName()
-                         << ": " << status << (exact ? (verified ? ", verified" : ", REJECTED by the verifier") : "")
+                         << ": " << status << (certified ? " (det J sign certificate)" : "") << (exact ? (verified ? ", verified" : ", REJECTED by the verifier") : "")
                          << ", " << run["time REAL"] << " s, " << charts << " charts";
                     progress(line.str());
                 }

@@ -57,6 +57,9 @@ namespace cablenav::problem
                   "position coordinates stay within ± this (length unit)"}},
                 {{"space", "motion_resolution", T::Number, num(manifold::magic::motionResolution), "(0, inf)",
                   "largest step of the pose-space motion check (ambient units)"}},
+                {{"space", "precheck", T::Boolean, "true", "true, false",
+                  "det J sign certificate before the search: Infeasible at once when start and goal have proven "
+                  "opposite signs of det J (cablenav bench: off unless asked)"}},
                 {{"space", "delta", T::Number, num(ompl::magic::CONSTRAINED_STATE_SPACE_DELTA), "(0, inf)",
                   "OMPL: step of the discrete geodesic on the manifold"},
                  Scope::Constrained},

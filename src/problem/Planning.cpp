@@ -1,11 +1,13 @@
 #include "cablenav/problem/Planning.h"
 
+#include <chrono>
 #include <cmath>
 
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "cablenav/model/DetJCertificate.h"
 #include "cablenav/planning/ContinuationPlanner.h"
 
 namespace cablenav::problem
@@ -44,6 +46,21 @@ namespace cablenav::problem
         PlanResult r;
         r.planner = ctx.spec();
         auto &ss = ctx.setup();
+        if (ctx.precheck())
+        {
+            // the instant non-existence certificate, before any search (guarantees.md, sign of det J)
+            const auto t0 = std::chrono::steady_clock::now();
+            const model::DetJCertificate certificate(*ctx.problem().model, ctx.problem().start, ctx.problem().goal);
+            if (certificate.provesInfeasible())
+            {
+                r.status = "Infeasible";
+                r.message = certificate.message();
+                r.certificate = true;
+                r.time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                r.charts = ctx.charts();
+                return r;
+            }
+        }
         const ompl::base::PlannerStatus status = ss->solve(timeLimit);
         r.status = status.asString();
         r.time = ss->getLastPlanComputationTime();

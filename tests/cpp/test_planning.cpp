@@ -68,7 +68,9 @@ TEST(OmplPlanners, NoPlannerOnAnySpaceReturnsAVerifiedPathAcrossTheSingularity)
     for (const char *spec : {"rrtconnect:atlas", "rrtconnect:projected", "rrtconnect:tangent-bundle",
                              "rrtconnect:pointwise", "rrtconnect:pointwise-naive", "kpiece1:atlas", "rrt:atlas"})
     {
-        const auto r = plan(pb, spec, 2.0);
+        // the search itself: the det J certificate would answer this query before any motion is checked
+        const auto r = plan(pb, spec, 2.0, {{"precheck", "false"}});
+        EXPECT_FALSE(r.certificate) << spec;
         EXPECT_FALSE(r.verified) << spec;
         if (std::string(spec).find("naive") == std::string::npos)
         {

@@ -15,6 +15,7 @@ namespace cablenav::problem
         std::string status;         ///< OMPL's PlannerStatus as a string ("Exact solution", "Timeout", ...)
         std::string message;        ///< the planner's own explanation (e.g. "no path at resolution r, N charts")
         bool solved = false;        ///< an exact solution was returned
+        bool certificate = false;   ///< "Infeasible" by the det J sign certificate, before any search (precheck)
         bool verified = false;      ///< solved and the returned path passed the verifier
         double time = 0;            ///< planning time, s (SimpleSetup::getLastPlanComputationTime)
         std::size_t states = 0;     ///< states of the planner's raw path
@@ -24,7 +25,9 @@ namespace cablenav::problem
     };
 
     /// \brief Solve with a time limit (s), densify the path along the straight motion-coordinate segments the
-    /// motion validator checked, and verify it.
+    /// motion validator checked, and verify it. With context.precheck() (the default) the det J sign certificate
+    /// (model/DetJCertificate.h) is tried first: when it proves that no feasible path exists, the result is
+    /// "Infeasible" with the reason in message, certificate = true, and no planner runs.
     PlanResult solve(PlanningContext &context, double timeLimit);
 
     /// \brief Seed OMPL's random number generators (before any planner samples), quietly.

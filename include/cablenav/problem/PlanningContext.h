@@ -90,6 +90,12 @@ namespace cablenav::problem
         {
             return task_.positionBound();
         }
+        /// \brief Parameter space.precheck (default true): solve() first tries the det J sign certificate
+        /// (model/DetJCertificate.h) and answers Infeasible without searching when it applies.
+        bool precheck() const
+        {
+            return values_.boolean("space.precheck", true);
+        }
 
         /// \brief Motion coordinates y of a state of this context's space.
         Eigen::VectorXd motionCoordinates(const ompl::base::State *s) const;
