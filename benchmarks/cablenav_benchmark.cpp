@@ -1,8 +1,9 @@
-// cablenav_benchmark CONFIG.cfg [CONFIG.cfg ...] [--output DIR]
+// cablenav_benchmark CONFIG.cfg [CONFIG.cfg ...] [--output DIR] [--precheck on|off]
 // Runs the planners of each configuration's [planner] section on its problem with ompl::tools::Benchmark (one
 // benchmark, and one OMPL log, per space) and prints one line per run. Bad input: one line on stderr, exit 2.
 #include <cstring>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,23 +16,28 @@ int main(int argc, char **argv)
 {
     std::vector<std::string> configs;
     std::string output;
+    std::optional<bool> precheck;
     for (int i = 1; i < argc; ++i)
     {
         const std::string a = argv[i];
         if (a == "--output" && i + 1 < argc)
             output = argv[++i];
+        else if (a == "--precheck" && i + 1 < argc && (std::string(argv[i + 1]) == "on" || std::string(argv[i + 1]) == "off"))
+            precheck = std::string(argv[++i]) == "on";
         else if (a == "-h" || a == "--help")
         {
-            std::cout << "usage: cablenav_benchmark CONFIG.cfg [CONFIG.cfg ...] [--output DIR]\n"
+            std::cout << "usage: cablenav_benchmark CONFIG.cfg [CONFIG.cfg ...] [--output DIR] [--precheck on|off]\n"
                          "  CONFIG: a problem file (or a file with benchmark.problem = PATH) with a [benchmark]\n"
                          "  section (time_limit s, mem_limit MB, run_count, output) and a [planner] section listing\n"
                          "  planners (atlas-astar =, rrtconnect:atlas =, ...) and their parameters\n"
-                         "  (rrtconnect:atlas.range = 0.5). Writes one OMPL log per space.\n";
+                         "  (rrtconnect:atlas.range = 0.5). Writes one OMPL log per space.\n"
+                         "  --precheck on: the det J sign certificate before each run's search (default: the\n"
+                         "  configuration's [space] precheck, else off: the search itself is timed).\n";
             return 0;
         }
         else if (!a.empty() && a[0] == '-')
         {
-            std::cerr << "cablenav_benchmark: error: unknown option " << a << " (expected --output DIR)\n";
+            std::cerr << "cablenav_benchmark: error: unknown option " << a << " (expected --output DIR, --precheck on|off)\n";
             return 2;
         }
         else
@@ -52,6 +58,8 @@ int main(int argc, char **argv)
             auto req = cablenav::problem::benchmarkRequest(pb);
             if (!output.empty())
                 req.output = output;
+            if (precheck)
+                req.precheck = precheck;
             jobs.emplace_back(std::move(pb), std::move(req));
         }
         for (const auto &[pb, req] : jobs)

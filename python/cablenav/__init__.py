@@ -43,6 +43,7 @@ from ._core import (
     wrap_angle,
 )
 from ._version import __version__
+from .corridor import Corridor, det_j_certificate, widest_corridor
 from .planning import (
     Atlas,
     Constraint,
@@ -61,6 +62,7 @@ __all__ = [
     "OUTPUT_STEP",
     "Atlas",
     "Constraint",
+    "Corridor",
     "Evaluation",
     "HexapodModel",
     "InputError",
@@ -71,6 +73,7 @@ __all__ = [
     "SphereTask",
     "Verification",
     "__version__",
+    "det_j_certificate",
     "evaluate",
     "get_log_level",
     "load_problem",
@@ -84,6 +87,7 @@ __all__ = [
     "set_log_level",
     "space_names",
     "verify_path",
+    "widest_corridor",
     "wrap_angle",
 ]
 

@@ -19,7 +19,7 @@ from typing import Callable, List, NoReturn, Optional, Sequence, TextIO
 
 import numpy as np
 
-from . import _core
+from . import _core, corridor
 from ._version import __version__
 
 PROG = "cablenav"
@@ -518,6 +518,66 @@ def run_plot(args) -> int:
     return 0
 
 
+# ----------------------------------------------------------------------------------------------- corridor
+
+
+def add_corridor(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "corridor",
+        help="the widest corridor: the largest tension clearance with which a path exists (bisection)",
+        description="Bisection on clearance.tension with a complete search (atlas-astar or atlas-gbf, whose "
+        "exhaustion proves Infeasible at its resolution): the det J sign certificate first (if it applies, no "
+        "clearance has a path), the upper bound min(tension margin of start, of goal), a first probe at the "
+        "problem's clearance, then halving the bracket. Stops when the bracket is narrower than --tolerance, "
+        "after --searches searches, or at a search that ends undecided (a TIMEOUT is neither bound: reported in "
+        "stop_reason). Prints one JSON object: problem, planner, clearance_with_path (N: the largest clearance "
+        "with a path found and verified), clearance_without_path (N: the smallest proven without), "
+        "without_reason, stop_reason, searches (count), search_log (clearance, outcome, status, message, time, "
+        "charts per search), time (s), path_file (the path at the lower end), path_verified, path_check, "
+        "path_min_tension_margin, det_j_start, det_j_goal, atlas_reused. Exit 0 when both ends of the bracket "
+        "are known, 1 otherwise, 2 on bad input.",
+    )
+    p.add_argument("problem", metavar="PROBLEM.cfg", help="problem file")
+    p.add_argument("--planner", "-p", default="atlas-astar", choices=("atlas-astar", "atlas-gbf"),
+                   help="the complete search (default atlas-astar)")
+    p.add_argument("--tolerance", type=_positive_float, default=corridor.CORRIDOR_TOLERANCE, metavar="N",
+                   help=f"stop when the bracket is narrower than this, N (default {corridor.CORRIDOR_TOLERANCE:g})")
+    p.add_argument("--searches", type=int, default=corridor.CORRIDOR_MAX_SEARCHES, metavar="K",
+                   help=f"at most K searches (default {corridor.CORRIDOR_MAX_SEARCHES})")
+    p.add_argument("--time-limit", "-t", type=_positive_float, default=corridor.CORRIDOR_TIME_LIMIT, metavar="S",
+                   help=f"seconds per search (default {corridor.CORRIDOR_TIME_LIMIT:g})")
+    p.add_argument("--output", "-o", metavar="PATH.csv", help="write the path at the lower end here")
+    p.add_argument(
+        "--param", type=_param, action="append", default=[], metavar="NAME=VALUE", help="a space or planner parameter"
+    )
+    p.set_defaults(run=run_corridor)
+    return p
+
+
+def run_corridor(args) -> int:
+    if args.searches < 1:
+        raise CliError(f"corridor: --searches: expected a positive integer, got {args.searches}")
+    params = {}
+    for name, value in args.param:
+        if name in params:
+            raise CliError(f"corridor: --param: {name} given twice")
+        params[name] = value
+    _prepare_output(args.output, (".csv",), "corridor: --output")
+    problem = _core.load_problem(args.problem)
+    sys.stderr.write(f"corridor: {args.planner} on {problem.name}, up to {args.searches} searches of "
+                     f"{args.time_limit:g} s\n")
+    sys.stderr.flush()
+    c = corridor.widest_corridor(problem, args.planner, args.tolerance, args.searches, args.time_limit, **params)
+    path_file = None
+    if args.output is not None and len(c.path):
+        _core.write_path_csv(args.output, np.ascontiguousarray(c.path))
+        path_file = args.output
+    out = {"problem": problem.name, "planner": args.planner, **c.as_dict(), "path_file": path_file}
+    print_json(out)
+    known = c.clearance_with_path is not None and c.clearance_without_path is not None
+    return 0 if known else EXIT_NOT_SOLVED
+
+
 # ------------------------------------------------------------------------------------------------- driver
 
 #: the subcommands, in --help order; each adds its parser and sets run=
@@ -542,6 +602,13 @@ def add_bench(sub) -> argparse.ArgumentParser:
     p.add_argument("--db", metavar="DB", default=None, help="Planner Arena database to write (default: none)")
     p.add_argument("--report", metavar="DIR", default=None, help="write the report of DB into DIR (needs --db)")
     p.add_argument("--paper", action="store_true", help="the report sets the paper's Table 1 beside ours")
+    p.add_argument(
+        "--precheck",
+        choices=("on", "off"),
+        default=None,
+        help="try the det J sign certificate before each run's search (default: the file's [space] precheck, "
+        "else off, so that the search itself is timed)",
+    )
     p.set_defaults(run=run_bench)
     return p
 
@@ -561,6 +628,7 @@ def run_bench(args) -> int:
             time_limit=args.time_limit,
             run_count=args.run_count,
             progress=lambda line: print(line, flush=True),
+            precheck=None if args.precheck is None else args.precheck == "on",
         )
     for log in logs:
         print(f"log: {log}")
@@ -589,7 +657,9 @@ def add_report(sub) -> argparse.ArgumentParser:
     return p
 
 
-COMMANDS: Sequence[Callable] = (add_evaluate, add_slice, add_plan, add_verify, add_plot, add_bench, add_report)
+COMMANDS: Sequence[Callable] = (
+    add_evaluate, add_slice, add_plan, add_verify, add_plot, add_bench, add_report, add_corridor
+)
 
 
 def build_parser() -> ArgumentParser:

@@ -62,14 +62,14 @@ namespace cablenav::model
     {
         const std::string both = "det J(start) in " + start_.toString() + " (" + signWord(start_.sign) +
                                  "), det J(goal) in " + goal_.toString() + " (" + signWord(goal_.sign) +
-                                 "), rigorous ball-arithmetic enclosures (length unit cubed)";
+                                 ") (length unit cubed; rigorous ball-arithmetic enclosures)";
         if (provesInfeasible())
-            return "no feasible path exists: " + both +
-                   " have opposite signs; J is invertible at every wrench-feasible pose and det J is continuous "
-                   "along any continuous path, so a feasible path cannot change its sign (for any planner, "
-                   "clearance, bounds and resolution)";
+            return "no feasible path exists: det J has opposite signs at start and goal, " + both +
+                   "; J is invertible at every wrench-feasible pose and det J is continuous along any continuous "
+                   "path, so a feasible path cannot change its sign (whatever the planner, clearance, bounds and "
+                   "resolution)";
         if (start_.sign == 0 || goal_.sign == 0)
-            return "det J sign certificate does not apply: " + both;
-        return "det J sign certificate does not apply: " + both + " have the same sign";
+            return "det J sign certificate does not apply (a sign is not proven): " + both;
+        return "det J sign certificate does not apply: det J has the same sign at start and goal, " + both;
     }
 }  // namespace cablenav::model

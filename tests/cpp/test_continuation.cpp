@@ -210,7 +210,8 @@ namespace
     {
         ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
         problem::seedRandom(7);
-        problem::PlanningContext ctx(test::loadPaperProblem(name), spec);
+        // the searches themselves: the det J certificate (test_precheck.cpp) would answer robot1_nopath first
+        problem::PlanningContext ctx(test::loadPaperProblem(name), spec, {{"precheck", "false"}});
         return problem::solve(ctx, limit);
     }
 }  // namespace

@@ -95,7 +95,10 @@ def test_plan_no_path_exits_1(cablenav_cli, tmp_path):
     """No path (the continuation planner's proof of it is tested in test_plan.py; here a sampling planner with the
     pose-space motion validator runs out of time): exit 1, no path file, nulls for the path's numbers."""
     out = tmp_path / "p.csv"
-    r = cablenav_cli("plan", ROBOT1_NOPATH, "--planner", "rrtconnect:pointwise", "-t", "0.5", "--seed", "1", "-o", out)
+    r = cablenav_cli(
+        "plan", ROBOT1_NOPATH, "--planner", "rrtconnect:pointwise", "-t", "0.5", "--seed", "1", "-o", out,
+        "--param", "precheck=false",  # the search itself (the det J certificate is tested in test_precheck.py)
+    )
     assert r.returncode == 1, r.stderr
     j = parse_json_line(r.stdout)
     assert j["status"] in ("Approximate solution", "Timeout") and j["message"] == ""
@@ -108,7 +111,8 @@ def test_plan_no_path_exits_1(cablenav_cli, tmp_path):
 def test_plan_unverified_path_exits_1(cablenav_cli, tmp_path):
     out = tmp_path / "naive.csv"
     r = cablenav_cli(
-        "plan", ROBOT1_NOPATH, "--planner", "rrtconnect:pointwise-naive", "--time-limit", "2", "--seed", "1", "-o", out
+        "plan", ROBOT1_NOPATH, "--planner", "rrtconnect:pointwise-naive", "--time-limit", "2", "--seed", "1", "-o", out,
+        "--param", "precheck=false",
     )
     assert r.returncode == 1, r.stderr
     j = parse_json_line(r.stdout)

@@ -73,7 +73,8 @@ def test_gbf_needs_fewer_charts_than_astar(robot1):
 
 
 def test_no_path_query_is_proved_infeasible():
-    r = cablenav.plan(ROBOT1_NOPATH, "atlas-astar", time_limit=60, seed=1)
+    # by exhaustion of the atlas: the det J certificate (test_precheck.py) would answer before any search
+    r = cablenav.plan(ROBOT1_NOPATH, "atlas-astar", time_limit=60, seed=1, precheck=False)
     assert r.status == "Infeasible"
     assert "no path at resolution" in r.message and "all closed" in r.message
     assert not r.solved and not r.verified
@@ -84,7 +85,7 @@ def test_no_path_query_is_proved_infeasible():
 def test_naive_discretisation_returns_a_false_path():
     """The paper's point: checking the constraints at discrete points (1 % of the extent) links the two
     components separated by a det J = 0 curve. The verifier catches the path."""
-    r = cablenav.plan(ROBOT1_NOPATH, "rrtconnect:pointwise-naive", time_limit=2, seed=1)
+    r = cablenav.plan(ROBOT1_NOPATH, "rrtconnect:pointwise-naive", time_limit=2, seed=1, precheck=False)
     assert r.solved, (r.status, r.message)  # the baseline believes it found a path ...
     assert not r.verified  # ... that is not wrench-feasible
     assert r.violations > 0 and r.min_margin < 0 and r.first_violation is not None
@@ -96,7 +97,7 @@ def test_naive_discretisation_returns_a_false_path():
     assert "<= 0" in v.first_violation or "singular" in v.first_violation
     # the pose-space motion validator does not accept that jump: the same planner on the pointwise space
     # (closed-form checks along every motion) finds no exact solution in the same time
-    r2 = cablenav.plan(ROBOT1_NOPATH, "rrtconnect:pointwise", time_limit=1, seed=1)
+    r2 = cablenav.plan(ROBOT1_NOPATH, "rrtconnect:pointwise", time_limit=1, seed=1, precheck=False)
     assert not r2.solved and not r2.verified
 
 
