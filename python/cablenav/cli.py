@@ -531,7 +531,8 @@ def add_corridor(sub) -> argparse.ArgumentParser:
         "problem's clearance, then halving the bracket. Stops when the bracket is narrower than --tolerance, "
         "after --searches searches, or at a search that ends undecided (a TIMEOUT is neither bound: reported in "
         "stop_reason). Prints one JSON object: problem, planner, clearance_with_path (N: the largest clearance "
-        "with a path found and verified), clearance_without_path (N: the smallest proven without), "
+        "with a path found and verified), clearance_without_path (N: the smallest proven without), without_proof "
+        "(det J certificate, endpoint margin, or exhaustion: a proof at the chart resolution only), "
         "without_reason, stop_reason, searches (count), search_log (clearance, outcome, status, message, time, "
         "charts per search), time (s), path_file (the path at the lower end), path_verified, path_check, "
         "path_min_tension_margin, det_j_start, det_j_goal, atlas_reused. Exit 0 when both ends of the bracket "
@@ -564,6 +565,7 @@ def run_corridor(args) -> int:
         params[name] = value
     _prepare_output(args.output, (".csv",), "corridor: --output")
     problem = _core.load_problem(args.problem)
+    _core.PlanningContext(problem, args.planner, params)  # bad parameters: one error line before any work
     sys.stderr.write(f"corridor: {args.planner} on {problem.name}, up to {args.searches} searches of "
                      f"{args.time_limit:g} s\n")
     sys.stderr.flush()

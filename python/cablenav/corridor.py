@@ -41,13 +41,15 @@ class Corridor:
 
     ``clearance_with_path``: the largest clearance at which the search found a path (verified, sampled: not a
     certified path), None if none was found; ``clearance_without_path``: the smallest clearance proven to admit
-    none (by exhaustion of the atlas, by the det J certificate, or above the start's / goal's own tension
-    margin), with ``without_reason``; ``searches``: one dict per search (clearance, outcome "path" / "no path" /
+    none, with ``without_proof``: "det J certificate" (no clearance has a path), "endpoint margin" (above the
+    start's / goal's own tension margin) or "exhaustion" (the complete search's Infeasible, a proof at its chart
+    resolution only: a corridor narrower than the charts can be missed) and ``without_reason`` (the statement); ``searches``: one dict per search (clearance, outcome "path" / "no path" /
     "undecided", status, message, time, charts); ``path``: (K, 6) poses at the lower end.
     """
 
     clearance_with_path: Optional[float]
     clearance_without_path: Optional[float]
+    without_proof: str
     without_reason: str
     stop_reason: str
     time: float
@@ -64,6 +66,7 @@ class Corridor:
         return {
             "clearance_with_path": self.clearance_with_path,
             "clearance_without_path": self.clearance_without_path,
+            "without_proof": self.without_proof,
             "without_reason": self.without_reason,
             "stop_reason": self.stop_reason,
             "searches": len(self.searches),
@@ -120,6 +123,7 @@ def widest_corridor(
     return Corridor(
         clearance_with_path=_number(d["clearance_with_path"]),
         clearance_without_path=_number(d["clearance_without_path"]),
+        without_proof=d["without_proof"],
         without_reason=d["without_reason"],
         stop_reason=d["stop_reason"],
         time=float(d["time"]),

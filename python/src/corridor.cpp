@@ -77,6 +77,7 @@ namespace cablenav::python
                 nb::dict d;
                 d["clearance_with_path"] = r.clearanceWithPath;
                 d["clearance_without_path"] = r.clearanceWithoutPath;
+                d["without_proof"] = r.withoutProof;
                 d["without_reason"] = r.withoutReason;
                 d["stop_reason"] = r.stopReason;
                 d["time"] = r.time;

@@ -41,6 +41,13 @@ namespace cablenav::problem
         if (!(options.timeLimit > 0))
             throw InputError("corridor: time limit: expected a positive number of seconds");
 
+        ParamMap params = options.params;
+        params["precheck"] = "false";  // the certificate is tried once, below
+        {
+            // bad parameters (or a bad query) are an InputError before any work
+            const PlanningContext check(problem, options.planner, params);
+        }
+
         const auto t0 = std::chrono::steady_clock::now();
         auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
         CorridorResult r;
@@ -51,6 +58,7 @@ namespace cablenav::problem
         if (certificate.provesInfeasible())
         {
             r.clearanceWithoutPath = 0;
+            r.withoutProof = "det J certificate";
             r.withoutReason = certificate.message();
             r.stopReason = "the det J sign certificate: no path at any clearance";
             r.time = elapsed();
@@ -75,10 +83,9 @@ namespace cablenav::problem
             return r;
         }
         r.clearanceWithoutPath = hi;
+        r.withoutProof = "endpoint margin";
         double lo = 0;  // a path is known at lo only once a search found one
 
-        ParamMap params = options.params;
-        params["precheck"] = "false";  // tried once above
         double probe = makeClearance(problem).tension;
         if (!(probe > 0 && probe < hi))
             probe = 0.5 * hi;
@@ -115,6 +122,7 @@ namespace cablenav::problem
                 s.outcome = "no path";
                 hi = probe;
                 r.clearanceWithoutPath = probe;
+                r.withoutProof = "exhaustion";
                 r.withoutReason = options.planner + " proved Infeasible: " + pr.message;
             }
             else

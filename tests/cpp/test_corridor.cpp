@@ -38,6 +38,7 @@ TEST(Corridor, BoundedBisectionOnRobot1GivesAnOrderedBracketWhoseEndsHold)
     EXPECT_LT(r.clearanceWithPath, r.clearanceWithoutPath);
     EXPECT_EQ(r.searches[0].outcome, "path");
     EXPECT_EQ(r.searches[1].outcome, "no path");
+    EXPECT_EQ(r.withoutProof, "exhaustion");
     EXPECT_NE(r.stopReason.find("search limit"), std::string::npos) << r.stopReason;
     // the reference implementation: connected at 0.001 N, disconnected at 0.005 N; the bracket contains c*
     EXPECT_LE(r.clearanceWithPath, 0.004);
@@ -61,6 +62,7 @@ TEST(Corridor, TheDetJCertificateClosesTheBracketAtZero)
     EXPECT_TRUE(std::isnan(r.clearanceWithPath));
     EXPECT_EQ(r.clearanceWithoutPath, 0.0);
     EXPECT_NE(r.withoutReason.find("opposite signs"), std::string::npos) << r.withoutReason;
+    EXPECT_EQ(r.withoutProof, "det J certificate");
     EXPECT_EQ(r.detJStart.sign, -r.detJGoal.sign);
 }
 
@@ -81,6 +83,7 @@ TEST(Corridor, ATimeoutIsNeitherBound)
     EXPECT_LE(r.clearanceWithoutPath, d.margins.tail<12>().minCoeff());
     EXPECT_GT(r.clearanceWithoutPath, r.searches[0].clearance);
     EXPECT_NE(r.withoutReason.find("start and goal"), std::string::npos) << r.withoutReason;
+    EXPECT_EQ(r.withoutProof, "endpoint margin");
 }
 
 TEST(Corridor, BadOptionsAreInputErrors)
@@ -95,4 +98,7 @@ TEST(Corridor, BadOptionsAreInputErrors)
     o = CorridorOptions();
     o.maxSearches = 0;
     EXPECT_THROW(widestCorridor(pb, o), InputError);
+    o = CorridorOptions();
+    o.params = {{"nonsense", "1"}};
+    EXPECT_THROW(widestCorridor(test::loadPaperProblem("robot1_nopath"), o), InputError);  // before the short cut
 }

@@ -12,7 +12,7 @@ import cablenav
 from conftest import ROBOT1, ROBOT1_NOPATH, assert_one_line_error, parse_json_line
 
 CORRIDOR_FIELDS = {
-    "problem", "planner", "clearance_with_path", "clearance_without_path", "without_reason", "stop_reason",
+    "problem", "planner", "clearance_with_path", "clearance_without_path", "without_proof", "without_reason", "stop_reason",
     "searches", "search_log", "time", "path_file", "path_verified", "path_check", "path_min_tension_margin",
     "det_j_start", "det_j_goal", "atlas_reused", "atlas_reuse",
 }
@@ -34,6 +34,7 @@ def test_cli_corridor_bounded_bracket_ends_hold(cablenav_cli, tmp_path):
     lo, hi = j["clearance_with_path"], j["clearance_without_path"]
     assert 0 < lo < hi and j["searches"] == 2 and len(j["search_log"]) == 2
     assert [s["outcome"] for s in j["search_log"]] == ["path", "no path"]
+    assert j["without_proof"] == "exhaustion" and "at resolution" in j["without_reason"]
     assert lo <= 0.004 <= hi  # the reference implementation: connected at 0.001 N, disconnected at 0.005 N
     assert j["path_file"] == str(out) and out.exists() and j["path_verified"] is True
     assert j["path_min_tension_margin"] >= lo * (1 - 1e-5)
@@ -47,7 +48,7 @@ def test_cli_corridor_bounded_bracket_ends_hold(cablenav_cli, tmp_path):
 def test_python_corridor_det_j_short_cut():
     c = cablenav.widest_corridor(ROBOT1_NOPATH)
     assert c.clearance_with_path is None and c.clearance_without_path == 0.0
-    assert c.searches == [] and "opposite signs" in c.without_reason
+    assert c.searches == [] and "opposite signs" in c.without_reason and c.without_proof == "det J certificate"
     assert c.det_j_start["sign"] == -c.det_j_goal["sign"]
     assert c.path.shape == (0, 6)
 
@@ -58,6 +59,7 @@ def test_python_corridor_undecided_search_is_neither_bound(robot1):
     assert c.searches[0]["status"] == "Timeout"
     assert c.clearance_with_path is None
     assert c.clearance_without_path > c.searches[0]["clearance"] and "start and goal" in c.without_reason
+    assert c.without_proof == "endpoint margin"
     assert "undecided" in c.stop_reason and math.isfinite(c.time)
 
 

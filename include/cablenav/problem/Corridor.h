@@ -49,7 +49,11 @@ namespace cablenav::problem
         /// smallest clearance (N) proven to admit no path (search exhaustion, the det J certificate, or a start or
         /// goal whose own tension margin is below it); NaN if none was
         double clearanceWithoutPath = std::numeric_limits<double>::quiet_NaN();
-        std::string withoutReason;   ///< what proves the upper end
+        /// what proves the upper end: "det J certificate" (no path at any clearance), "endpoint margin" (start or
+        /// goal has less), "exhaustion" (the complete search's Infeasible: a proof at its chart resolution only —
+        /// a corridor narrower than the charts can be missed)
+        std::string withoutProof;
+        std::string withoutReason;   ///< the proof's statement, with its values
         std::string stopReason;      ///< why the bisection ended (tolerance, search limit, a timeout, a proof ...)
         std::vector<CorridorSearch> searches;
         double time = 0;             ///< s, all searches and checks
