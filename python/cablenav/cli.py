@@ -338,8 +338,9 @@ def add_plan(sub) -> argparse.ArgumentParser:
         "angles wrapped to [-pi, pi); consecutive poses are at most 0.01 ambient units apart (the path the "
         "verifier checked). Written only when a path was found (verified or not). " + ATLAS_FORMAT + " "
         "Parameters (--param, repeatable): space parameters rho, epsilon, alpha, exploration, delta, lambda, "
-        "max_charts_per_extension, separated, backoff, position_scale, position_bound, motion_resolution, and "
-        "planner parameters by their OMPL names (range, ...; atlas-astar / atlas-gbf: radius, epsilon, alpha, "
+        "max_charts_per_extension, separated, backoff, position_scale, position_bound, motion_resolution, precheck "
+        "(default true: the det J sign certificate answers Infeasible before any search when start and goal have "
+        "proven opposite signs of det J), and planner parameters by their OMPL names (range, ...; atlas-astar / atlas-gbf: radius, epsilon, alpha, "
         "beta, max_charts, smoothing); they override the problem file's [space] and [planner] sections.",
     )
     p.add_argument("problem", metavar="PROBLEM.cfg", help="problem file")
