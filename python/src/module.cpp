@@ -12,7 +12,8 @@
     X(manifold)  /* manifold.cpp: Constraint */                                                                        \
     X(planning)  /* planning.cpp: the continuation planner's charts */                                                 \
     X(problem)   /* problem.cpp: problem files, verification, PlanningContext, solve */                                \
-    X(benchmark) /* benchmark.cpp: run_benchmark, version */
+    X(benchmark) /* benchmark.cpp: run_benchmark, version */                                                    \
+    X(corridor)  /* corridor.cpp: det_j_certificate, widest_corridor */
 
 namespace cablenav::python
 {
