@@ -51,6 +51,7 @@ def git(*args, cwd=ROOT):
 
 
 def build(src, build_dir, log):
+    os.makedirs(os.path.dirname(log), exist_ok=True)
     env = dict(os.environ)
     env.setdefault("CMAKE_CXX_COMPILER_LAUNCHER", "ccache")
     env.setdefault("CCACHE_DIR", "/work/.ccache")

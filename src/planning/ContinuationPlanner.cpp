@@ -2,17 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <queue>
 #include <sstream>
 
-#include <Eigen/LU>
-#include <Eigen/QR>
 #include "cablenav/manifold/LinearAlgebra.h"
-#include <ompl/base/goals/GoalSampleableRegion.h>
-#include <ompl/base/spaces/constraint/AtlasChart.h>
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/base/goals/GoalStates.h>
+#include <ompl/base/spaces/constraint/AtlasChart.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Exception.h>
 
@@ -20,15 +18,77 @@ namespace ob = ompl::base;
 
 namespace cablenav::planning
 {
+    namespace
+    {
+        constexpr double inf = std::numeric_limits<double>::infinity();
+
+        /// angle wrapped to [-π, π)
+        double wrapAngle(double a)
+        {
+            double w = std::fmod(a + M_PI, 2 * M_PI);
+            if (w < 0)
+                w += 2 * M_PI;
+            return w - M_PI;
+        }
+
+        std::string valueOrNotStated(double v, const std::string &unit)
+        {
+            if (!std::isfinite(v))
+                return "(not stated)";
+            std::ostringstream s;
+            s << v;
+            if (!unit.empty())
+                s << " " << unit;
+            return s.str();
+        }
+    }  // namespace
+
+    /// one neighbour of a chart (overlapping balls): a graph edge once its motion is checked and valid
+    struct Neighbour
+    {
+        int id;
+        double cost;       ///< step cost of the edge, NaN until needed
+        signed char state; ///< 0: not checked yet, 1: motion valid (a graph edge), -1: invalid (or a frontier end)
+    };
+
     struct ContinuationPlanner::Chart
     {
         Eigen::VectorXd x;                 ///< centre, periodic coordinates wrapped
         Eigen::MatrixXd phi;               ///< n × k orthonormal tangent basis (interior charts)
         double r = 0;                      ///< radius
         std::unique_ptr<Polytope> P;       ///< null for frontier charts
-        bool frontier = false;
-        std::vector<int> neighbours;       ///< charts whose balls intersect this one's
-        std::vector<std::pair<int, double>> edges;  ///< graph neighbours (motion valid) and cost
+        bool frontier = false;             ///< invalid centre (or no tangent basis): never expanded
+        bool numericFailure = false;       ///< valid centre but no tangent basis: a proof cannot rely on it
+        unsigned int givenUp = 0;          ///< polytope vertices abandoned at the minimum radius
+        std::vector<Neighbour> nbrs;       ///< charts whose balls intersected this one's when it was made
+        mutable bool registered = false;   ///< entered into OMPL's atlas (registerCharts)
+    };
+
+    /// the state of one solve() (the atlas outlives it)
+    struct ContinuationPlanner::Search
+    {
+        Eigen::VectorXd xs;                ///< start, ambient
+        std::vector<Eigen::VectorXd> goals;
+        std::size_t chartsBefore = 0;
+        std::size_t checksBefore = 0;
+        int startChart = -1, goalChart = -1, goalIndex = -1;
+        std::size_t expansions = 0, completions = 0;
+        bool stopped = false;
+        std::vector<double> g, key, h;
+        std::vector<char> reached;
+        std::vector<int> returns;
+        std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>> open;
+
+        void grow(std::size_t n)
+        {
+            if (g.size() >= n)
+                return;
+            g.resize(n, inf);
+            key.resize(n, inf);
+            h.resize(n, std::numeric_limits<double>::quiet_NaN());
+            reached.resize(n, 0);
+            returns.resize(n, 0);
+        }
     };
 
     ContinuationPlanner::ContinuationPlanner(const ob::SpaceInformationPtr &si) : ob::Planner(si, "ContinuationPlanner")
@@ -60,14 +120,36 @@ namespace cablenav::planning
         declareParam<bool>("smoothing", this, &ContinuationPlanner::setSmoothing, &ContinuationPlanner::getSmoothing,
                            "0,1");
 
+        // index -1 is the query point query_ (findChart)
         nn_.setDistanceFunction([this](const int &a, const int &b) {
-            return difference(charts_[a]->x, charts_[b]->x).norm();
+            return distance(a < 0 ? query_ : charts_[a]->x, b < 0 ? query_ : charts_[b]->x);
         });
+        isPeriodic_.assign(n_, 0);
+        const unsigned int co = n_ - k_;
+        query_.resize(n_);
+        dw_.resize(n_);
+        bw_.resize(n_);
+        d_.resize(n_);
+        s_.resize(k_);
+        x_.resize(n_);
+        F_.resize(co);
+        rhs_.resize(n_);
+        plane_.resize(k_);
+        A_.resize(n_, n_);
+        J_.resize(co, n_);
+        Jc_.resize(co, n_);
+        Q_.resize(n_, n_);
+        qr_ = Eigen::HouseholderQR<Eigen::MatrixXd>(n_, co);
+        lu_ = Eigen::PartialPivLU<RowMatrix>(n_);
     }
 
     ContinuationPlanner::~ContinuationPlanner()
     {
         freeDataStates();
+        if (stateA_ != nullptr)
+            si_->freeState(stateA_);
+        if (stateB_ != nullptr)
+            si_->freeState(stateB_);
     }
 
     void ContinuationPlanner::setStrategy(Strategy s)
@@ -120,6 +202,18 @@ namespace cablenav::planning
         maxCharts_ = n;
     }
 
+    void ContinuationPlanner::setPeriodicCoordinates(std::vector<int> coords)
+    {
+        for (int j : coords)
+            if (j < 0 || j >= static_cast<int>(n_))
+                throw ompl::Exception("ContinuationPlanner: periodic coordinate " + std::to_string(j) +
+                                      " is not an ambient coordinate");
+        periodic_ = std::move(coords);
+        isPeriodic_.assign(n_, 0);
+        for (int j : periodic_)
+            isPeriodic_[j] = 1;
+    }
+
     void ContinuationPlanner::setup()
     {
         ob::Planner::setup();
@@ -142,74 +236,86 @@ namespace cablenav::planning
         nn_.clear();
         maxRadius_ = 0;
         message_.clear();
+        infeasible_ = false;
         if (atlas_ != nullptr)
-            atlas_->clear();  // drops the charts made here (the space's anchors are rebuilt)
+            atlas_->clear();  // drops the charts entered there (the space's anchors are rebuilt)
     }
 
     Eigen::VectorXd ContinuationPlanner::difference(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const
     {
-        Eigen::VectorXd d = b - a;
-        for (int j : periodic_)
-        {
-            d[j] = std::fmod(d[j] + M_PI, 2 * M_PI);
-            if (d[j] < 0)
-                d[j] += 2 * M_PI;
-            d[j] -= M_PI;
-        }
+        Eigen::VectorXd d(a.size());
+        differenceInto(a, b, d);
         return d;
+    }
+
+    void ContinuationPlanner::differenceInto(const Eigen::VectorXd &a, const Eigen::VectorXd &b,
+                                             Eigen::VectorXd &d) const
+    {
+        d = b - a;
+        for (int j : periodic_)
+            d[j] = wrapAngle(d[j]);
+    }
+
+    double ContinuationPlanner::distance(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const
+    {
+        double sq = 0;
+        const Eigen::Index n = a.size();
+        for (Eigen::Index j = 0; j < n; ++j)
+        {
+            double d = b[j] - a[j];
+            if (isPeriodic_[j])
+                d = wrapAngle(d);
+            sq += d * d;
+        }
+        return std::sqrt(sq);
     }
 
     void ContinuationPlanner::wrap(Eigen::VectorXd &x) const
     {
         for (int j : periodic_)
-        {
-            double w = std::fmod(x[j] + M_PI, 2 * M_PI);
-            if (w < 0)
-                w += 2 * M_PI;
-            x[j] = w - M_PI;
-        }
+            x[j] = wrapAngle(x[j]);
     }
 
     double ContinuationPlanner::cost(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const
     {
-        return cost_ ? cost_(a, b) : difference(a, b).norm();
+        return cost_ ? cost_(a, b) : distance(a, b);
     }
 
     bool ContinuationPlanner::stateValid(const Eigen::VectorXd &x) const
     {
-        ob::State *s = si_->allocState();
-        atlas_->copyFromReals(s, std::vector<double>(x.data(), x.data() + x.size()));
-        const bool ok = si_->isValid(s);
-        si_->freeState(s);
-        return ok;
+        if (stateA_ == nullptr)
+            stateA_ = si_->allocState();
+        stateA_->as<ob::ConstrainedStateSpace::StateType>()->copy(x);
+        return si_->isValid(stateA_);
     }
 
     bool ContinuationPlanner::motionValid(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const
     {
-        ob::State *sa = si_->allocState();
-        ob::State *sb = si_->allocState();
+        if (stateA_ == nullptr)
+            stateA_ = si_->allocState();
+        if (stateB_ == nullptr)
+            stateB_ = si_->allocState();
         // b is expressed next to a, so that the motion is the short one
-        const Eigen::VectorXd bn = a + difference(a, b);
-        atlas_->copyFromReals(sa, std::vector<double>(a.data(), a.data() + a.size()));
-        atlas_->copyFromReals(sb, std::vector<double>(bn.data(), bn.data() + bn.size()));
-        const bool ok = si_->checkMotion(sa, sb);
-        si_->freeState(sa);
-        si_->freeState(sb);
-        return ok;
+        differenceInto(a, b, bw_);
+        bw_ += a;
+        stateA_->as<ob::ConstrainedStateSpace::StateType>()->copy(a);
+        stateB_->as<ob::ConstrainedStateSpace::StateType>()->copy(bw_);
+        return si_->checkMotion(stateA_, stateB_);
     }
 
     bool ContinuationPlanner::tangentBasis(const Eigen::VectorXd &x, Eigen::MatrixXd &basis) const
     {
         const auto &c = atlas_->getConstraint();
-        Eigen::MatrixXd J(n_ - k_, n_);
-        c->jacobian(x, J);
-        if (!J.allFinite())
+        c->jacobian(x, Jc_);
+        if (!Jc_.allFinite())
             return false;
-        Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(J.transpose());
-        if (qr.rank() < static_cast<Eigen::Index>(n_ - k_))
+        qr_.compute(Jc_.transpose());
+        // full rank n - k: no tiny diagonal entry of R (relative to the largest)
+        const auto diag = qr_.matrixQR().diagonal().cwiseAbs();
+        if (!(diag.minCoeff() > 1e-10 * diag.maxCoeff()))
             return false;
-        const Eigen::MatrixXd Q = qr.householderQ();
-        basis = Q.rightCols(k_);
+        Q_ = qr_.householderQ();
+        basis = Q_.rightCols(k_);
         return true;
     }
 
@@ -221,25 +327,13 @@ namespace cablenav::planning
         ch->frontier = frontier;
         if (!frontier)
         {
-            ob::State *s = si_->allocState();
-            atlas_->copyFromReals(s, std::vector<double>(x.data(), x.data() + x.size()));
-            ob::AtlasChart *oc = atlas_->newChart(s->as<ob::AtlasStateSpace::StateType>());
-            si_->freeState(s);
-            if (oc == nullptr)
-                ch->frontier = true;
+            if (tangentBasis(x, ch->phi))
+                ch->P = std::make_unique<Polytope>(k_, magic::boxFactor * ch->r);
             else
             {
-                // the tangent basis of OMPL's chart: phi(e_j) - origin
-                ch->phi.resize(n_, k_);
-                Eigen::VectorXd u = Eigen::VectorXd::Zero(k_), out(n_);
-                for (unsigned int j = 0; j < k_; ++j)
-                {
-                    u.setZero();
-                    u[j] = 1;
-                    oc->phi(u, out);
-                    ch->phi.col(j) = out - *oc->getOrigin();
-                }
-                ch->P = std::make_unique<Polytope>(k_, magic::boxFactor * ch->r);
+                // a valid centre without a tangent space: kept as a frontier, and no proof may rest on it
+                ch->frontier = true;
+                ch->numericFailure = true;
             }
         }
         const int j = static_cast<int>(charts_.size());
@@ -247,17 +341,6 @@ namespace cablenav::planning
         maxRadius_ = std::max(maxRadius_, charts_[j]->r);
         clipWithNeighbours(j);
         nn_.add(j);
-        if (parent >= 0 && !charts_[j]->frontier)
-        {
-            // the motion from the parent was validated before creating the chart
-            auto &pe = charts_[parent]->edges;
-            if (std::none_of(pe.begin(), pe.end(), [j](const auto &e) { return e.first == j; }))
-            {
-                const double c = cost(charts_[parent]->x, charts_[j]->x);
-                pe.emplace_back(j, c);
-                charts_[j]->edges.emplace_back(parent, c);
-            }
-        }
         return j;
     }
 
@@ -266,37 +349,63 @@ namespace cablenav::planning
         if (nn_.size() == 0)
             return;
         Chart &cj = *charts_[j];
-        std::vector<int> near;
-        nn_.nearestR(j, cj.r + maxRadius_, near);
-        for (int k : near)
+        near_.clear();
+        nn_.nearestR(j, cj.r + maxRadius_, near_);
+        for (int k : near_)
         {
             if (k == j)
                 continue;
             Chart &ck = *charts_[k];
-            const Eigen::VectorXd d = difference(cj.x, ck.x);
-            if (d.norm() >= cj.r + ck.r)
+            differenceInto(cj.x, ck.x, d_);
+            if (d_.norm() >= cj.r + ck.r)
                 continue;
-            cj.neighbours.push_back(k);
-            ck.neighbours.push_back(j);
+            // the edge is checked when the search first relaxes it; a frontier end is never an edge
+            const signed char state = (cj.frontier || ck.frontier) ? -1 : 0;
+            const double nan = std::numeric_limits<double>::quiet_NaN();
+            cj.nbrs.push_back({k, nan, state});
+            ck.nbrs.push_back({j, nan, state});
             if (cj.P)
             {
-                const Eigen::VectorXd s = cj.phi.transpose() * d;
-                if (s.norm() > 1e-12)
-                    cj.P->clip(s, 0.5 * (s.squaredNorm() + cj.r * cj.r - ck.r * ck.r), k);
+                s_.noalias() = cj.phi.transpose() * d_;
+                if (s_.norm() > 1e-12)
+                    cj.P->clip(s_, 0.5 * (s_.squaredNorm() + cj.r * cj.r - ck.r * ck.r), k);
             }
             if (ck.P)
             {
-                const Eigen::VectorXd s = ck.phi.transpose() * (-d);
-                if (s.norm() > 1e-12)
-                    ck.P->clip(s, 0.5 * (s.squaredNorm() + ck.r * ck.r - cj.r * cj.r), j);
-            }
-            if (!cj.frontier && !ck.frontier && motionValid(cj.x, ck.x))
-            {
-                const double c = cost(cj.x, ck.x);
-                cj.edges.emplace_back(k, c);
-                ck.edges.emplace_back(j, c);
+                s_.noalias() = -(ck.phi.transpose() * d_);
+                if (s_.norm() > 1e-12)
+                    ck.P->clip(s_, 0.5 * (s_.squaredNorm() + ck.r * ck.r - cj.r * cj.r), j);
             }
         }
+    }
+
+    bool ContinuationPlanner::edgeValid(int c, std::size_t slot)
+    {
+        Neighbour &e = charts_[c]->nbrs[slot];
+        if (e.state == 0)
+        {
+            ++edgeChecks_;
+            e.state = motionValid(charts_[c]->x, charts_[e.id]->x) ? 1 : -1;
+            for (Neighbour &back : charts_[e.id]->nbrs)
+                if (back.id == c)
+                    back.state = e.state;
+            if (e.state > 0)
+                edgeCost(c, slot);  // graph edges always carry their cost (shortestPath)
+        }
+        return e.state > 0;
+    }
+
+    double ContinuationPlanner::edgeCost(int c, std::size_t slot)
+    {
+        Neighbour &e = charts_[c]->nbrs[slot];
+        if (std::isnan(e.cost))
+        {
+            e.cost = cost(charts_[c]->x, charts_[e.id]->x);
+            for (Neighbour &back : charts_[e.id]->nbrs)
+                if (back.id == c)
+                    back.cost = e.cost;
+        }
+        return e.cost;
     }
 
     bool ContinuationPlanner::isOpen(int i) const
@@ -315,35 +424,38 @@ namespace cablenav::planning
         std::size_t v;
         if (!c.P->findOpenVertex(c.r, v))
             return false;
-        const Eigen::VectorXd vert = c.P->vertex(v);
-        const Eigen::VectorXd s = c.r * vert / vert.norm();
+        plane_ = c.P->vertex(v);
+        plane_ *= c.r / plane_.norm();
 
         // psi: Newton projection of x_i + Φ s onto M keeping Φᵀ(x - x_i) = s
         const auto &con = atlas_->getConstraint();
         const unsigned int co = n_ - k_;
-        Eigen::VectorXd x = c.x + c.phi * s, F(co), rhs(n_);
-        Eigen::MatrixXd A(n_, n_), J(co, n_);
+        d_ = c.x;
+        d_.noalias() += c.phi * plane_;  // the point on the tangent plane
+        x_ = d_;
         bool converged = false;
-        for (unsigned int it = 0; it < con->getMaxIterations() && x.allFinite(); ++it)
+        for (unsigned int it = 0; it < con->getMaxIterations() && x_.allFinite(); ++it)
         {
-            con->function(x, F);
-            if (F.norm() <= con->getTolerance())
+            con->function(x_, F_);
+            if (F_.norm() <= con->getTolerance())
             {
                 converged = true;
                 break;
             }
-            con->jacobian(x, J);
-            A.topRows(co) = J;
-            A.bottomRows(k_) = c.phi.transpose();
-            rhs.head(co) = F;
-            rhs.tail(k_) = c.phi.transpose() * (x - c.x) - s;
-            x -= A.partialPivLu().solve(rhs);
+            con->jacobian(x_, J_);
+            A_.topRows(co) = J_;
+            A_.bottomRows(k_) = c.phi.transpose();
+            rhs_.head(co) = F_;
+            s_ = -plane_;
+            s_.noalias() += c.phi.transpose() * (x_ - c.x);
+            rhs_.tail(k_) = s_;
+            lu_.compute(A_);
+            x_ -= lu_.solve(rhs_);
         }
-        bool ok = converged && x.allFinite() && (x - (c.x + c.phi * s)).norm() <= epsilon_;
-        Eigen::MatrixXd basis;
-        if (ok && tangentBasis(x, basis))
+        bool ok = converged && x_.allFinite() && (x_ - d_).norm() <= epsilon_;
+        if (ok && tangentBasis(x_, basis_))
         {
-            const Eigen::VectorXd sv = manifold::singularValues(c.phi.transpose() * basis);
+            const Eigen::VectorXd sv = manifold::singularValues(c.phi.transpose() * basis_);
             ok = sv.minCoeff() >= std::cos(alpha_);
         }
         else
@@ -355,23 +467,28 @@ namespace cablenav::planning
             {
                 c.r *= magic::shrinkFactor;
                 const double h = magic::boxFactor * c.r;
-                Eigen::VectorXd e = Eigen::VectorXd::Zero(k_);
+                s_.setZero();
                 for (unsigned int j = 0; j < k_; ++j)
                 {
-                    e.setZero();
-                    e[j] = 1;
-                    c.P->clip(e, h, -1);
-                    e[j] = -1;
-                    c.P->clip(e, h, -1);
+                    s_[j] = 1;
+                    c.P->clip(s_, h, -1);
+                    s_[j] = -1;
+                    c.P->clip(s_, h, -1);
+                    s_[j] = 0;
                 }
             }
             else
+            {
+                // a numeric limit, not evidence: a later "no path" cannot be claimed over this chart
                 c.P->markUsed(v);
+                ++c.givenUp;
+            }
             return true;
         }
-        wrap(x);
-        const bool valid = stateValid(x) && motionValid(c.x, x);
-        child = addChart(x, i, !valid);
+        wrap(x_);
+        // a valid centre is part of the manifold: an interior chart, whatever the motion from the parent does
+        const Eigen::VectorXd x = x_;
+        child = addChart(x, i, !stateValid(x));
         // charts_ may have reallocated: re-fetch
         Chart &cc = *charts_[i];
         if (cc.P->isVertex(v) && !cc.P->isUsed(v) && cc.P->vertex(v).norm() > cc.r)
@@ -379,37 +496,45 @@ namespace cablenav::planning
         return true;
     }
 
+    bool ContinuationPlanner::inChart(int ci, const Eigen::VectorXd &x) const
+    {
+        const Chart &c = *charts_[ci];
+        if (c.frontier)
+            return false;
+        differenceInto(c.x, x, dw_);
+        const double dn = dw_.norm();
+        if (dn > 2 * c.r + epsilon_)
+            return false;
+        double ss = 0, tangent = 0;
+        for (unsigned int j = 0; j < k_; ++j)
+        {
+            const double sj = c.phi.col(j).dot(dw_);
+            ss += sj * sj;
+        }
+        // |d - Φ s|² = |d|² - |s|² (Φ orthonormal)
+        tangent = std::sqrt(std::max(0.0, dn * dn - ss));
+        return std::sqrt(ss) <= c.r && tangent <= epsilon_;
+    }
+
     int ContinuationPlanner::findChart(const Eigen::VectorXd &xin) const
     {
         if (charts_.empty())
             return -1;
-        Eigen::VectorXd x = xin;
-        wrap(x);
-        // query with a temporary element: the distance function reads charts_, so compare directly
-        int best = -1;
-        double bestD = std::numeric_limits<double>::infinity();
-        for (std::size_t i = 0; i < charts_.size(); ++i)
-        {
-            const Chart &c = *charts_[i];
-            if (c.frontier)
-                continue;
-            const Eigen::VectorXd d = difference(c.x, x);
-            if (d.norm() > 2 * c.r + epsilon_)
-                continue;
-            const Eigen::VectorXd s = c.phi.transpose() * d;
-            if (s.norm() <= c.r && (d - c.phi * s).norm() <= epsilon_ && d.norm() < bestD &&
-                motionValid(c.x, x))
-            {
-                best = static_cast<int>(i);
-                bestD = d.norm();
-            }
-        }
-        return best;
+        query_ = xin;
+        wrap(query_);
+        const Eigen::VectorXd x = query_;
+        std::vector<int> near;
+        nn_.nearestR(-1, 2 * maxRadius_ + epsilon_, near);  // sorted by distance
+        for (int i : near)
+            if (i >= 0 && inChart(i, x) && motionValid(charts_[i]->x, x))
+                return i;
+        return -1;
     }
 
     std::vector<int> ContinuationPlanner::shortestPath(int from, int to) const
     {
-        std::vector<double> g(charts_.size(), std::numeric_limits<double>::infinity());
+        // over the edges known to be valid
+        std::vector<double> g(charts_.size(), inf);
         std::vector<int> parent(charts_.size(), -1);
         using Item = std::pair<double, int>;
         std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
@@ -423,12 +548,12 @@ namespace cablenav::planning
                 continue;
             if (c == to)
                 break;
-            for (const auto &[nb, w] : charts_[c]->edges)
-                if (g[c] + w < g[nb])
+            for (const Neighbour &e : charts_[c]->nbrs)
+                if (e.state > 0 && g[c] + e.cost < g[e.id])
                 {
-                    g[nb] = g[c] + w;
-                    parent[nb] = c;
-                    q.emplace(g[nb], nb);
+                    g[e.id] = g[c] + e.cost;
+                    parent[e.id] = c;
+                    q.emplace(g[e.id], e.id);
                 }
         }
         std::vector<int> path;
@@ -471,7 +596,7 @@ namespace cablenav::planning
         return out;
     }
 
-    int ContinuationPlanner::connectQueryState(const Eigen::VectorXd &x, const ob::PlannerTerminationCondition &)
+    int ContinuationPlanner::connectQueryState(const Eigen::VectorXd &x)
     {
         const int c = findChart(x);
         if (c >= 0)
@@ -484,32 +609,27 @@ namespace cablenav::planning
         return charts_[j]->frontier ? -1 : j;
     }
 
-    ob::PlannerStatus ContinuationPlanner::solve(const ob::PlannerTerminationCondition &ptc)
+    // ----- solve() ---------------------------------------------------------------------------------------------
+
+    ob::PlannerStatus::StatusType ContinuationPlanner::readQuery(Search &s)
     {
-        checkValidity();
-        message_.clear();
-        infeasible_ = false;
         const ob::State *startState = pis_.nextStart();
         if (startState == nullptr)
         {
             message_ = "no valid start state";
             return ob::PlannerStatus::INVALID_START;
         }
-        std::vector<double> reals;
-        atlas_->copyToReals(reals, startState);
-        const Eigen::VectorXd xs = Eigen::Map<const Eigen::VectorXd>(reals.data(), reals.size());
+        s.xs = static_cast<const Eigen::Map<Eigen::VectorXd> &>(*startState->as<ob::ConstrainedStateSpace::StateType>());
 
         // goals: the states of the goal (GoalState / GoalStates), wrapped and deduplicated
-        std::vector<Eigen::VectorXd> goals;
         const ob::Goal *goal = pdef_->getGoal().get();
         auto addGoal = [&](const ob::State *g) {
-            atlas_->copyToReals(reals, g);
-            Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(reals.data(), reals.size());
+            Eigen::VectorXd v = static_cast<const Eigen::Map<Eigen::VectorXd> &>(*g->as<ob::ConstrainedStateSpace::StateType>());
             wrap(v);
-            for (const auto &o : goals)
+            for (const auto &o : s.goals)
                 if ((o - v).norm() < 1e-9)
                     return;
-            goals.push_back(v);
+            s.goals.push_back(v);
         };
         if (const auto *gs = dynamic_cast<const ob::GoalStates *>(goal))
             for (std::size_t k = 0; k < gs->getStateCount(); ++k)
@@ -522,209 +642,373 @@ namespace cablenav::planning
             return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
         }
 
-        const std::size_t chartsBefore = charts_.size();
-        const int startChart = connectQueryState(xs, ptc);
-        if (startChart < 0)
+        s.chartsBefore = charts_.size();
+        s.checksBefore = edgeChecks_;
+        s.startChart = connectQueryState(s.xs);
+        if (s.startChart < 0)
         {
             message_ = "the start state is not valid on the manifold";
             return ob::PlannerStatus::INVALID_START;
         }
+        s.grow(charts_.size());
+        s.g[s.startChart] = 0;
+        s.reached[s.startChart] = 1;
+        return ob::PlannerStatus::UNKNOWN;
+    }
 
-        // goal membership of a chart
-        auto goalIn = [&](int c) -> int {
-            const Chart &ch = *charts_[c];
-            if (ch.frontier)
-                return -1;
-            for (std::size_t gi = 0; gi < goals.size(); ++gi)
-            {
-                const Eigen::VectorXd d = difference(ch.x, goals[gi]);
-                if (d.norm() > 2 * ch.r + epsilon_)
-                    continue;
-                const Eigen::VectorXd s = ch.phi.transpose() * d;
-                if (s.norm() <= ch.r && (d - ch.phi * s).norm() <= epsilon_ && motionValid(ch.x, goals[gi]))
-                    return static_cast<int>(gi);
-            }
-            return -1;
-        };
-        auto h = [&](int c) {
-            double best = std::numeric_limits<double>::infinity();
-            for (const auto &g : goals)
-                best = std::min(best, cost(charts_[c]->x, g));
-            return best;
-        };
+    int ContinuationPlanner::goalIn(Search &s, int c) const
+    {
+        for (std::size_t gi = 0; gi < s.goals.size(); ++gi)
+            if (inChart(c, s.goals[gi]) && motionValid(charts_[c]->x, s.goals[gi]))
+                return static_cast<int>(gi);
+        return -1;
+    }
 
-        std::vector<double> g;        // cost from the start chart (per query)
-        std::vector<char> reached;    // in the search tree
-        auto grow = [&] {
-            g.resize(charts_.size(), std::numeric_limits<double>::infinity());
-            reached.resize(charts_.size(), 0);
-        };
-        grow();
-        g[startChart] = 0;
-        reached[startChart] = 1;
-
-        int goalChart = -1, goalIndex = -1;
-        std::size_t expansions = 0;
-        bool stopped = false;
-        using Item = std::pair<double, int>;
-        std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-        std::vector<double> key;
-        std::vector<int> returns;
-        auto push = [&](int c, double k) {
-            grow();
-            key.resize(charts_.size(), std::numeric_limits<double>::infinity());
-            key[c] = k;
-            open.emplace(k, c);
-        };
-        push(startChart, h(startChart));  // A*: g + h with g = 0
-        returns.assign(charts_.size(), 0);
-
-        auto limitHit = [&] {
-            if (ptc())
-            {
-                stopped = true;
-                message_ = "time limit reached after " + std::to_string(charts_.size()) + " charts";
-                return true;
-            }
-            if (charts_.size() >= maxCharts_)
-            {
-                stopped = true;
-                message_ = "chart limit (max_charts = " + std::to_string(maxCharts_) + ") reached";
-                return true;
-            }
-            return false;
-        };
-        // relax the graph edges of chart c (A*: g + w; GBF: reach and push by h)
-        auto relax = [&](int c) {
-            for (const auto &[nb, w] : charts_[c]->edges)
-            {
-                grow();
-                if (strategy_ == Strategy::AStar)
-                {
-                    if (g[c] + w < g[nb])
-                    {
-                        g[nb] = g[c] + w;
-                        reached[nb] = 1;
-                        push(nb, g[nb] + h(nb));
-                    }
-                }
-                else if (!reached[nb])
-                {
-                    reached[nb] = 1;
-                    g[nb] = g[c] + w;
-                    push(nb, h(nb));
-                }
-            }
-        };
-
-        goalIndex = goalIn(startChart);
-        if (goalIndex >= 0)
-            goalChart = startChart;
-        // multi-query: a goal already in a chart connected to the start's is answered by graph search alone
-        for (std::size_t gi = 0; goalChart < 0 && gi < goals.size() && chartsBefore > 0; ++gi)
+    double ContinuationPlanner::heuristic(Search &s, int c) const
+    {
+        s.grow(charts_.size());
+        if (std::isnan(s.h[c]))
         {
-            const int c = findChart(goals[gi]);
-            if (c >= 0 && !shortestPath(startChart, c).empty())
+            double best = inf;
+            for (const auto &g : s.goals)
+                best = std::min(best, cost(charts_[c]->x, g));
+            s.h[c] = best;
+        }
+        return s.h[c];
+    }
+
+    void ContinuationPlanner::push(Search &s, int c, double key)
+    {
+        s.grow(charts_.size());
+        s.key[c] = key;
+        s.open.emplace(key, c);
+    }
+
+    void ContinuationPlanner::relax(Search &s, int c)
+    {
+        // A*: g + w (the edge is checked only if it would improve g); GBF: reach and push by h
+        for (std::size_t slot = 0; slot < charts_[c]->nbrs.size(); ++slot)
+        {
+            const Neighbour &e = charts_[c]->nbrs[slot];
+            if (e.state < 0)
+                continue;
+            const int nb = e.id;
+            s.grow(charts_.size());
+            if (strategy_ == Strategy::AStar)
             {
-                goalChart = c;
-                goalIndex = static_cast<int>(gi);
+                const double w = edgeCost(c, slot);
+                if (s.g[c] + w < s.g[nb] && edgeValid(c, slot))
+                {
+                    s.g[nb] = s.g[c] + w;
+                    s.reached[nb] = 1;
+                    push(s, nb, s.g[nb] + heuristic(s, nb));
+                }
+            }
+            else if (!s.reached[nb] && edgeValid(c, slot))
+            {
+                s.reached[nb] = 1;
+                s.g[nb] = s.g[c] + edgeCost(c, slot);
+                push(s, nb, heuristic(s, nb));
             }
         }
-        while (goalChart < 0 && !open.empty() && !limitHit())
+    }
+
+    bool ContinuationPlanner::limitHit(Search &s, const ob::PlannerTerminationCondition &ptc)
+    {
+        if (ptc())
         {
-            auto [k, c] = open.top();
-            open.pop();
-            if (k > key[c])
-                continue;  // stale
-            key[c] = std::numeric_limits<double>::infinity();
-            if ((goalIndex = goalIn(c)) >= 0)
+            s.stopped = true;
+            message_ = "time limit reached after " + std::to_string(charts_.size()) + " charts";
+            return true;
+        }
+        if (charts_.size() >= maxCharts_)
+        {
+            s.stopped = true;
+            message_ = "chart limit (max_charts = " + std::to_string(maxCharts_) + ") reached";
+            return true;
+        }
+        return false;
+    }
+
+    void ContinuationPlanner::connectCoveredGoal(Search &s)
+    {
+        if ((s.goalIndex = goalIn(s, s.startChart)) >= 0)
+        {
+            s.goalChart = s.startChart;
+            return;
+        }
+        // multi-query: a goal already in a chart connected to the start's (by checked edges) is answered by graph
+        // search alone
+        for (std::size_t gi = 0; s.chartsBefore > 0 && gi < s.goals.size(); ++gi)
+        {
+            const int c = findChart(s.goals[gi]);
+            if (c >= 0 && !shortestPath(s.startChart, c).empty())
             {
-                goalChart = c;
-                break;
+                s.goalChart = c;
+                s.goalIndex = static_cast<int>(gi);
+                return;
             }
-            ++expansions;
-            const double hc = h(c);
+        }
+    }
+
+    void ContinuationPlanner::runSearch(Search &s, const ob::PlannerTerminationCondition &ptc)
+    {
+        while (s.goalChart < 0 && !s.open.empty() && !limitHit(s, ptc))
+        {
+            auto [k, c] = s.open.top();
+            s.open.pop();
+            if (k > s.key[c])
+                continue;  // stale
+            s.key[c] = inf;
+            if ((s.goalIndex = goalIn(s, c)) >= 0)
+            {
+                s.goalChart = c;
+                return;
+            }
+            ++s.expansions;
+            const double hc = heuristic(s, c);
             bool better = false;
             int child;
-            while (!limitHit() && expandOne(c, child))
+            while (!limitHit(s, ptc) && expandOne(c, child))
             {
                 if (child < 0 || charts_[child]->frontier)
                     continue;
-                grow();
-                returns.resize(charts_.size(), 0);
-                if ((goalIndex = goalIn(child)) >= 0)
+                s.grow(charts_.size());
+                if (goalIn(s, child) >= 0)
                 {
-                    relax(c);
-                    goalChart = child;
-                    break;
+                    // the goal chart counts once it is reached through a valid edge
+                    relax(s, c);
+                    if (s.reached[child])
+                    {
+                        s.goalIndex = goalIn(s, child);
+                        s.goalChart = child;
+                        return;
+                    }
                 }
-                if (strategy_ == Strategy::GreedyBestFirst && h(child) < hc)
+                if (strategy_ == Strategy::GreedyBestFirst && heuristic(s, child) < hc)
                 {
                     better = true;
                     break;
                 }
             }
-            if (goalChart >= 0 || stopped)
-                break;
-            relax(c);
+            if (s.stopped)
+                return;
+            relax(s, c);
             if (strategy_ == Strategy::GreedyBestFirst && isOpen(c))
             {
-                returns.resize(charts_.size(), 0);
                 if (!better)
-                    ++returns[c];
-                push(c, hc * std::pow(beta_, returns[c]));
+                    ++s.returns[c];
+                push(s, c, hc * std::pow(beta_, s.returns[c]));
             }
         }
+    }
 
-        if (goalChart < 0)
+    bool ContinuationPlanner::completeSearch(Search &s, const ob::PlannerTerminationCondition &ptc)
+    {
+        // The queue is empty: every reached chart is closed. Charts with a valid centre that no checked edge
+        // reaches (their straight motions from the reached neighbours failed) are still part of the manifold:
+        // walk the overlap graph (neighbouring balls) from the reached charts, connect each such chart through
+        // any reached neighbour whose motion is valid, and expand it when none is, so that its region is covered
+        // too. Returns true if some chart became reached (the search goes on from there).
+        ++s.completions;
+        s.grow(charts_.size());
+        std::vector<char> seen(charts_.size(), 0);
+        std::deque<int> q;
+        for (std::size_t c = 0; c < s.reached.size(); ++c)
+            if (s.reached[c])
+            {
+                seen[c] = 1;
+                q.push_back(static_cast<int>(c));
+            }
+        bool pushed = false;
+        while (!q.empty())
         {
-            std::ostringstream s;
-            if (stopped)
-                s << message_ << " (" << charts_.size() << " charts, " << charts_.size() - chartsBefore
-                  << " new): TIMEOUT";
-            else
-                s << "no path at resolution r = " << radius_ << ": the start's component is covered by "
-                  << std::count(reached.begin(), reached.end(), 1) << " charts, all closed (" << charts_.size()
-                  << " charts in the atlas)";
-            message_ = s.str();
-            OMPL_INFORM("%s: %s", getName().c_str(), message_.c_str());
-            infeasible_ = !stopped;
-            // OMPL 1.5.2 has no PlannerStatus::INFEASIBLE (OMPL 1.6 added it): ABORT + provedInfeasible()
-            return stopped ? ob::PlannerStatus::TIMEOUT : ob::PlannerStatus::ABORT;
+            if (limitHit(s, ptc))
+                return false;
+            const int c = q.front();
+            q.pop_front();
+            if (!s.reached[c])
+            {
+                for (std::size_t slot = 0; slot < charts_[c]->nbrs.size() && !s.reached[c]; ++slot)
+                {
+                    const int nb = charts_[c]->nbrs[slot].id;
+                    if (s.reached[nb] && s.key[nb] == inf && edgeValid(c, slot))
+                    {
+                        s.reached[c] = 1;
+                        s.g[c] = s.g[nb] + edgeCost(c, slot);
+                        push(s, c, strategy_ == Strategy::AStar ? s.g[c] + heuristic(s, c) : heuristic(s, c));
+                        pushed = true;
+                    }
+                }
+                if (!s.reached[c])
+                {
+                    int child;
+                    while (!limitHit(s, ptc) && expandOne(c, child))
+                        ;
+                    if (s.stopped)
+                        return false;
+                    s.grow(charts_.size());
+                    seen.resize(charts_.size(), 0);
+                }
+            }
+            for (const Neighbour &e : charts_[c]->nbrs)
+                if (!seen[e.id] && !charts_[e.id]->frontier)
+                {
+                    seen[e.id] = 1;
+                    q.push_back(e.id);
+                }
         }
+        return pushed;
+    }
 
-        // the path: chart centres on the graph's shortest path, start and goal at the ends
-        const std::vector<int> chain = shortestPath(startChart, goalChart);
-        std::vector<Eigen::VectorXd> pts{xs};
+    bool ContinuationPlanner::checkAllClosed(const Search &s, std::string &why) const
+    {
+        // the start's component of the overlap graph (not through frontier charts): every chart closed, no
+        // direction given up, and every unreached chart cut off from the reached ones by checked, invalid motions
+        std::vector<char> seen(charts_.size(), 0);
+        std::vector<int> q{s.startChart};
+        seen[s.startChart] = 1;
+        std::size_t open = 0, givenUp = 0, numeric = 0, unchecked = 0;
+        for (std::size_t i = 0; i < q.size(); ++i)
+        {
+            const Chart &c = *charts_[q[i]];
+            const bool reached = q[i] < static_cast<int>(s.reached.size()) && s.reached[q[i]];
+            if (isOpen(q[i]))
+                ++open;
+            givenUp += c.givenUp;
+            for (const Neighbour &e : c.nbrs)
+            {
+                const Chart &o = *charts_[e.id];
+                if (o.numericFailure)
+                    ++numeric;
+                const bool otherReached = e.id < static_cast<int>(s.reached.size()) && s.reached[e.id];
+                if (reached != otherReached && !c.frontier && !o.frontier && e.state == 0)
+                    ++unchecked;
+                if (!seen[e.id] && !o.frontier)
+                {
+                    seen[e.id] = 1;
+                    q.push_back(e.id);
+                }
+            }
+        }
+        std::ostringstream m;
+        if (open > 0)
+            m << open << " charts still open; ";
+        if (givenUp > 0)
+            m << givenUp << " polytope vertices given up at the minimum radius " << magic::minRadiusFraction * radius_
+              << "; ";
+        if (numeric > 0)
+            m << numeric << " valid chart centres without a tangent space; ";
+        if (unchecked > 0)
+            m << unchecked << " unchecked edges between reached and unreached charts; ";
+        why = m.str();
+        return why.empty();
+    }
+
+    std::string ContinuationPlanner::resolutionText() const
+    {
+        std::ostringstream m;
+        m << "chart resolution r = " << radius_ << " (radius limits " << magic::minRadiusFraction * radius_ << " to "
+          << radius_ << ", epsilon = " << epsilon_ << ", alpha = " << alpha_ << ")";
+        return m.str();
+    }
+
+    ob::PlannerStatus ContinuationPlanner::reportNoPath(Search &s)
+    {
+        std::ostringstream m;
+        const std::size_t reached = std::count(s.reached.begin(), s.reached.end(), 1);
+        std::string why;
+        if (s.stopped)
+            m << message_ << " (" << charts_.size() << " charts, " << charts_.size() - s.chartsBefore
+              << " new): TIMEOUT";
+        else if (!checkAllClosed(s, why))
+        {
+            s.stopped = true;
+            m << "search exhausted without a proof: " << why << "TIMEOUT (" << charts_.size() << " charts)";
+        }
+        else
+        {
+            const ProofTerms &t = proofTerms_;
+            m << "no path with every tension margin >= " << valueOrNotStated(t.tensionClearance, "N")
+              << " and length margin >= " << valueOrNotStated(t.lengthClearance, t.lengthUnit) << " within bounds "
+              << (t.bounds.empty() ? std::string("(not stated)") : t.bounds) << ", at " << resolutionText()
+              << " and motion resolution " << valueOrNotStated(t.motionResolution, "")
+              << ": the start's component is covered by " << reached << " reached charts, all closed ("
+              << charts_.size() << " charts in the atlas, " << edgeChecks_ - s.checksBefore << " edge checks)";
+        }
+        message_ = m.str();
+        OMPL_INFORM("%s: %s", getName().c_str(), message_.c_str());
+        infeasible_ = !s.stopped;
+        // OMPL 1.5.2 has no PlannerStatus::INFEASIBLE (OMPL 1.6 added it): ABORT + provedInfeasible()
+        return s.stopped ? ob::PlannerStatus::TIMEOUT : ob::PlannerStatus::ABORT;
+    }
+
+    ob::PlannerStatus ContinuationPlanner::extractPath(Search &s)
+    {
+        // the chart centres on the graph's shortest path, start and goal at the ends
+        const std::vector<int> chain = shortestPath(s.startChart, s.goalChart);
+        if (chain.empty())
+            throw ompl::Exception("ContinuationPlanner: the goal chart is not connected to the start chart");
+        std::vector<Eigen::VectorXd> pts{s.xs};
         for (int c : chain)
             pts.push_back(charts_[c]->x);
-        pts.push_back(goals[goalIndex]);
+        pts.push_back(s.goals[s.goalIndex]);
         // drop the duplicates (start chart at the start itself, goal at a centre)
         std::vector<Eigen::VectorXd> uniq;
         for (const auto &p : pts)
-            if (uniq.empty() || difference(uniq.back(), p).norm() > 1e-12)
+            if (uniq.empty() || distance(uniq.back(), p) > 1e-12)
                 uniq.push_back(p);
         if (smoothing_)
             uniq = smooth(uniq);
         // unwrap next to the start, so that consecutive states are close in the ambient space
         auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
-        Eigen::VectorXd prev = xs;
+        Eigen::VectorXd prev = s.xs, p(n_);
+        ob::State *st = si_->allocState();
         for (std::size_t i = 0; i < uniq.size(); ++i)
         {
-            const Eigen::VectorXd p = i == 0 ? xs : Eigen::VectorXd(prev + difference(prev, uniq[i]));
-            ob::State *st = si_->allocState();
-            atlas_->copyFromReals(st, std::vector<double>(p.data(), p.data() + p.size()));
+            if (i == 0)
+                p = s.xs;
+            else
+            {
+                differenceInto(prev, uniq[i], p);
+                p += prev;
+            }
+            st->as<ob::ConstrainedStateSpace::StateType>()->copy(p);
             path->append(st);
-            si_->freeState(st);
             prev = p;
         }
-        std::ostringstream s;
-        s << "goal reached: " << charts_.size() << " charts (" << charts_.size() - chartsBefore << " new), "
-          << expansions << " expansions, " << chain.size() << " charts on the path";
-        message_ = s.str();
+        si_->freeState(st);
+        std::ostringstream m;
+        m << "goal reached: " << charts_.size() << " charts (" << charts_.size() - s.chartsBefore << " new), "
+          << s.expansions << " expansions, " << edgeChecks_ - s.checksBefore << " edge checks, " << chain.size()
+          << " charts on the path";
+        message_ = m.str();
         OMPL_INFORM("%s: %s", getName().c_str(), message_.c_str());
         pdef_->addSolutionPath(path, false, 0.0, getName());
         return ob::PlannerStatus::EXACT_SOLUTION;
+    }
+
+    ob::PlannerStatus ContinuationPlanner::solve(const ob::PlannerTerminationCondition &ptc)
+    {
+        checkValidity();
+        message_.clear();
+        infeasible_ = false;
+        Search s;
+        const ob::PlannerStatus::StatusType q = readQuery(s);
+        if (q != ob::PlannerStatus::UNKNOWN)
+            return q;
+        connectCoveredGoal(s);
+        if (s.goalChart < 0)
+        {
+            push(s, s.startChart, heuristic(s, s.startChart));  // A*: g + h with g = 0
+            // the search; when its queue runs dry, the charts it could not reach are connected or expanded
+            do
+                runSearch(s, ptc);
+            while (s.goalChart < 0 && !s.stopped && completeSearch(s, ptc));
+        }
+        if (s.goalChart < 0)
+            return reportNoPath(s);
+        return extractPath(s);
     }
 
     ContinuationPlanner::ChartInfo ContinuationPlanner::chartInfo(std::size_t i) const
@@ -735,8 +1019,9 @@ namespace cablenav::planning
         info.radius = c.r;
         info.frontier = c.frontier;
         info.open = isOpen(static_cast<int>(i));
-        for (const auto &e : c.edges)
-            info.edges.push_back(e.first);
+        for (const auto &e : c.nbrs)
+            if (e.state > 0)
+                info.edges.push_back(e.id);
         return info;
     }
 
@@ -751,22 +1036,44 @@ namespace cablenav::planning
         return out;
     }
 
+    void ContinuationPlanner::registerCharts() const
+    {
+        for (const auto &c : charts_)
+        {
+            if (c->frontier || c->registered)
+                continue;
+            c->registered = true;
+            if (stateA_ == nullptr)
+                stateA_ = si_->allocState();
+            stateA_->as<ob::ConstrainedStateSpace::StateType>()->copy(c->x);
+            try
+            {
+                atlas_->newChart(stateA_->as<ob::AtlasStateSpace::StateType>());
+            }
+            catch (const ompl::Exception &)
+            {
+                // OMPL could not make its chart there (its own projection failed): the search's chart stays
+            }
+        }
+    }
+
     void ContinuationPlanner::getPlannerData(ob::PlannerData &data) const
     {
         ob::Planner::getPlannerData(data);
+        registerCharts();
         // PlannerData keeps pointers: the states live here until the next call or clear()
         freeDataStates();
         for (const auto &c : charts_)
         {
             ob::State *s = si_->allocState();
-            atlas_->copyFromReals(s, std::vector<double>(c->x.data(), c->x.data() + c->x.size()));
+            s->as<ob::ConstrainedStateSpace::StateType>()->copy(c->x);
             dataStates_.push_back(s);
             data.addVertex(ob::PlannerDataVertex(s));
         }
         for (std::size_t i = 0; i < charts_.size(); ++i)
-            for (const auto &e : charts_[i]->edges)
-                if (static_cast<int>(i) < e.first)
-                    data.addEdge(ob::PlannerDataVertex(dataStates_[i]), ob::PlannerDataVertex(dataStates_[e.first]));
+            for (const auto &e : charts_[i]->nbrs)
+                if (e.state > 0 && static_cast<int>(i) < e.id)
+                    data.addEdge(ob::PlannerDataVertex(dataStates_[i]), ob::PlannerDataVertex(dataStates_[e.id]));
     }
 
     void ContinuationPlanner::freeDataStates() const

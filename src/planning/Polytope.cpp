@@ -5,7 +5,6 @@
 #include <functional>
 #include <sstream>
 #include <stdexcept>
-#include <unordered_map>
 #include <utility>
 
 #include <Eigen/QR>
@@ -20,17 +19,6 @@ namespace cablenav::planning
         constexpr std::size_t maxSubsets = 256;
         /// number of extra vertices sampled to start the greedy walk
         constexpr std::size_t numStartSamples = 8;
-
-        struct KeyHash
-        {
-            std::size_t operator()(const std::vector<int> &key) const
-            {
-                std::size_t h = 0x9e3779b97f4a7c15ULL;
-                for (int v : key)
-                    h ^= std::hash<int>()(v) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
-                return h;
-            }
-        };
 
         /// C(n, r), saturated at cap + 1
         std::size_t binomialCapped(std::size_t n, std::size_t r, std::size_t cap)
@@ -413,7 +401,8 @@ namespace cablenav::planning
             hint_ = cur;
             if (fc >= -tol_)
             {
-                std::vector<std::size_t> on{cur};
+                std::vector<std::size_t> &on = on_;
+                on.assign(1, cur);
                 vertices_[cur].mark = stamp_;
                 for (std::size_t i = 0; i < on.size(); ++i)
                 {
@@ -437,9 +426,12 @@ namespace cablenav::planning
         // 2. the outside vertices are connected in the vertex graph (an upper level set of a linear
         // function on a polytope): breadth-first search from cur. Record the edges leaving the set
         // towards strictly inside vertices and the vertices on the plane adjacent to it.
-        std::vector<std::size_t> outside{cur};
-        std::vector<std::size_t> onPlane;  // on-plane vertices adjacent to an outside vertex first
-        std::vector<std::pair<std::size_t, std::size_t>> crossing;  // (inside, outside)
+        std::vector<std::size_t> &outside = outside_;
+        outside.assign(1, cur);
+        std::vector<std::size_t> &onPlane = onPlane_;  // on-plane vertices adjacent to an outside vertex first
+        onPlane.clear();
+        std::vector<std::pair<std::size_t, std::size_t>> &crossing = crossing_;  // (inside, outside)
+        crossing.clear();
         vertices_[cur].mark = stamp_;
         for (std::size_t i = 0; i < outside.size(); ++i)
         {
@@ -489,8 +481,8 @@ namespace cablenav::planning
 
         // 4. a new vertex on every edge (strictly inside u, outside w); its tight set is the
         // constraints tight on the edge (shared by u and w) plus the new one.
-        std::vector<std::size_t> face;
-        face.reserve(crossing.size() + numAdjacentOnPlane);
+        std::vector<std::size_t> &face = face_;
+        face.clear();
         for (const auto &[u, w] : crossing)
         {
             const std::size_t nv = allocateVertex();  // may reallocate vertices_
@@ -546,15 +538,19 @@ namespace cablenav::planning
         // S: a key's constraints define a line, which holds at most two vertices (the ends of the
         // edge). Vertices with exactly k tight constraints (the usual case) have k-1 keys and need
         // no rank test. Only the vertices adjacent to the cut take part: the other on-plane vertices
-        // keep their edges, which all lie in old faces.
+        // keep their edges, which all lie in old faces. The keys are stored flat and sorted (no hash
+        // map of vectors: nothing is allocated once the workspaces have grown).
         if (k_ < 2)
             return;
         const std::size_t r = k_ - 2;
-        std::unordered_map<std::vector<int>, std::vector<std::size_t>, KeyHash> buckets;
-        buckets.reserve(faceVertices.size() * (k_ - 1));
-        std::vector<std::size_t> heavy;
-        std::vector<int> key(r);
-        std::vector<int> test;
+        keyBuf_.clear();
+        keyOwner_.clear();
+        heavy_.clear();
+        key_.resize(r);
+        auto addKey = [&](std::size_t x) {
+            keyBuf_.insert(keyBuf_.end(), key_.begin(), key_.end());
+            keyOwner_.push_back(x);
+        };
         for (std::size_t x : faceVertices)
         {
             const std::vector<int> &tight = vertices_[x].tight;
@@ -568,80 +564,97 @@ namespace cablenav::planning
                     std::size_t j = 0;
                     for (std::size_t i = 0; i < m; ++i)
                         if (i != drop)
-                            key[j++] = tight[i];
-                    buckets[key].push_back(x);
+                            key_[j++] = tight[i];
+                    addKey(x);
                 }
                 continue;
             }
             if (binomialCapped(m, r, maxSubsets) > maxSubsets)
             {
-                heavy.push_back(x);
+                heavy_.push_back(x);
                 continue;
             }
-            std::vector<std::size_t> c(r);
+            comb_.resize(r);
             for (std::size_t i = 0; i < r; ++i)
-                c[i] = i;
+                comb_[i] = i;
             while (true)
             {
-                test.clear();
+                test_.clear();
                 for (std::size_t i = 0; i < r; ++i)
                 {
-                    key[i] = tight[c[i]];
-                    test.push_back(key[i]);
+                    key_[i] = tight[comb_[i]];
+                    test_.push_back(key_[i]);
                 }
-                test.push_back(h);
-                if (rank(test) == static_cast<int>(k_) - 1)
-                    buckets[key].push_back(x);
+                test_.push_back(h);
+                if (rank(test_) == static_cast<int>(k_) - 1)
+                    addKey(x);
                 // next combination
                 std::size_t i = r;
-                while (i > 0 && c[i - 1] == m - r + i - 1)
+                while (i > 0 && comb_[i - 1] == m - r + i - 1)
                     --i;
                 if (i == 0)
                     break;
-                ++c[i - 1];
+                ++comb_[i - 1];
                 for (std::size_t j = i; j < r; ++j)
-                    c[j] = c[j - 1] + 1;
+                    comb_[j] = comb_[j - 1] + 1;
             }
         }
 
-        for (auto &entry : buckets)
+        // group equal keys: sort the key indices lexicographically
+        const std::size_t numKeys = keyOwner_.size();
+        keyOrder_.resize(numKeys);
+        for (std::size_t i = 0; i < numKeys; ++i)
+            keyOrder_[i] = i;
+        const int *kb = keyBuf_.data();
+        auto keyLess = [kb, r](std::size_t p, std::size_t q) {
+            return std::lexicographical_compare(kb + p * r, kb + p * r + r, kb + q * r, kb + q * r + r);
+        };
+        std::sort(keyOrder_.begin(), keyOrder_.end(), keyLess);
+        for (std::size_t lo = 0; lo < numKeys;)
         {
-            std::vector<std::size_t> &vs = entry.second;
-            if (vs.size() < 2)
-                continue;
-            std::sort(vs.begin(), vs.end());
-            vs.erase(std::unique(vs.begin(), vs.end()), vs.end());
-            if (vs.size() == 2)
-                connect(vs[0], vs[1]);
-            else if (vs.size() > 2)
+            std::size_t hi = lo + 1;
+            while (hi < numKeys && !keyLess(keyOrder_[lo], keyOrder_[hi]))
+                ++hi;
+            if (hi - lo >= 2)
             {
-                // cannot happen with exact tight sets (a line holds at most two vertices of a
-                // polytope); with near-duplicate vertices chain them along the line instead
-                const Eigen::VectorXd &p0 = vertices_[vs[0]].x;
-                std::size_t far = vs[1];
-                for (std::size_t v : vs)
-                    if ((vertices_[v].x - p0).squaredNorm() > (vertices_[far].x - p0).squaredNorm())
-                        far = v;
-                const Eigen::VectorXd dir = vertices_[far].x - p0;
-                std::sort(vs.begin(), vs.end(), [&](std::size_t p, std::size_t q)
-                          { return dir.dot(vertices_[p].x) < dir.dot(vertices_[q].x); });
-                for (std::size_t i = 0; i + 1 < vs.size(); ++i)
-                    connect(vs[i], vs[i + 1]);
+                group_.clear();
+                for (std::size_t i = lo; i < hi; ++i)
+                    group_.push_back(keyOwner_[keyOrder_[i]]);
+                std::sort(group_.begin(), group_.end());
+                group_.erase(std::unique(group_.begin(), group_.end()), group_.end());
+                std::vector<std::size_t> &vs = group_;
+                if (vs.size() == 2)
+                    connect(vs[0], vs[1]);
+                else if (vs.size() > 2)
+                {
+                    // cannot happen with exact tight sets (a line holds at most two vertices of a
+                    // polytope); with near-duplicate vertices chain them along the line instead
+                    const Eigen::VectorXd &p0 = vertices_[vs[0]].x;
+                    std::size_t far = vs[1];
+                    for (std::size_t v : vs)
+                        if ((vertices_[v].x - p0).squaredNorm() > (vertices_[far].x - p0).squaredNorm())
+                            far = v;
+                    const Eigen::VectorXd dir = vertices_[far].x - p0;
+                    std::sort(vs.begin(), vs.end(), [&](std::size_t p, std::size_t q)
+                              { return dir.dot(vertices_[p].x) < dir.dot(vertices_[q].x); });
+                    for (std::size_t i = 0; i + 1 < vs.size(); ++i)
+                        connect(vs[i], vs[i + 1]);
+                }
             }
+            lo = hi;
         }
 
-        std::vector<int> common;
-        for (std::size_t x : heavy)
+        for (std::size_t x : heavy_)
         {
             for (std::size_t y : faceVertices)
             {
                 if (y == x)
                     continue;
-                common.clear();
+                common_.clear();
                 const std::vector<int> &tx = vertices_[x].tight;
                 const std::vector<int> &ty = vertices_[y].tight;
-                std::set_intersection(tx.begin(), tx.end(), ty.begin(), ty.end(), std::back_inserter(common));
-                if (common.size() + 1 >= k_ && rank(common) == static_cast<int>(k_) - 1)
+                std::set_intersection(tx.begin(), tx.end(), ty.begin(), ty.end(), std::back_inserter(common_));
+                if (common_.size() + 1 >= k_ && rank(common_) == static_cast<int>(k_) - 1)
                     connect(x, y);
             }
         }

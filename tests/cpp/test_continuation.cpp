@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 #include <ompl/base/ConstrainedSpaceInformation.h>
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/constraint/AtlasStateSpace.h>
@@ -75,17 +77,69 @@ namespace
         std::shared_ptr<ContinuationPlanner> planner;
     };
 
+    /// OMPL motion validator from a predicate on the two ambient end points
+    class PredicateMotionValidator : public ob::MotionValidator
+    {
+    public:
+        using Predicate = std::function<bool(const Eigen::VectorXd &, const Eigen::VectorXd &)>;
+        PredicateMotionValidator(const ob::SpaceInformationPtr &si, Predicate p) : ob::MotionValidator(si), p_(std::move(p))
+        {
+        }
+        bool checkMotion(const ob::State *a, const ob::State *b) const override
+        {
+            return p_(vec(a), vec(b));
+        }
+        bool checkMotion(const ob::State *a, const ob::State *b, std::pair<ob::State *, double> &last) const override
+        {
+            const bool ok = checkMotion(a, b);
+            if (!ok)
+            {
+                si_->copyState(last.first, a);
+                last.second = 0;
+            }
+            return ok;
+        }
+        static Eigen::VectorXd vec(const ob::State *s)
+        {
+            return *s->as<ob::ConstrainedStateSpace::StateType>();
+        }
+
+    private:
+        Predicate p_;
+    };
+
+    /// the textbook set-up; lo/hi: ambient bounds, enforced by the validity checker when boundsChecked
     Textbook makeTextbook(const ob::ConstraintPtr &c, const Eigen::VectorXd &start, const Eigen::VectorXd &goal,
-                          double radius)
+                          double radius, const Eigen::VectorXd &lo = Eigen::VectorXd(),
+                          const Eigen::VectorXd &hi = Eigen::VectorXd(),
+                          const PredicateMotionValidator::Predicate &motion = nullptr)
     {
         const unsigned int n = c->getAmbientDimension();
         auto rv = std::make_shared<ob::RealVectorStateSpace>(n);
         rv->setBounds(-5, 5);
+        const bool boundsChecked = lo.size() == n;
+        if (boundsChecked)
+        {
+            ob::RealVectorBounds b(n);
+            for (unsigned int j = 0; j < n; ++j)
+            {
+                b.setLow(j, lo[j]);
+                b.setHigh(j, hi[j]);
+            }
+            rv->setBounds(b);
+        }
         Textbook t;
         t.space = std::make_shared<ob::AtlasStateSpace>(rv, c);
         auto si = std::make_shared<ob::ConstrainedSpaceInformation>(t.space);
         t.ss = std::make_shared<og::SimpleSetup>(si);
-        t.ss->setStateValidityChecker([](const ob::State *) { return true; });
+        ob::SpaceInformation *sip = si.get();
+        t.ss->setStateValidityChecker([boundsChecked, sip](const ob::State *s) {
+            return !boundsChecked || sip->satisfiesBounds(s);
+        });
+        // every motion of the textbook manifolds is valid unless a predicate says otherwise (not OMPL's default
+        // validator: its discrete geodesic walks OMPL's own atlas, which the planner fills only when handed out)
+        si->setMotionValidator(std::make_shared<PredicateMotionValidator>(
+            si, motion ? motion : [](const Eigen::VectorXd &, const Eigen::VectorXd &) { return true; }));
         ob::ScopedState<> s(t.space), g(t.space);
         s->as<ob::ConstrainedStateSpace::StateType>()->copy(start);
         g->as<ob::ConstrainedStateSpace::StateType>()->copy(goal);
@@ -141,11 +195,19 @@ TEST(ContinuationTextbook, SphereAtlasClosesAndCovers)
     const auto status = t.ss->solve(ob::timedPlannerTerminationCondition(120.0));
     EXPECT_EQ(status, ob::PlannerStatus::ABORT);
     EXPECT_TRUE(t.planner->provedInfeasible());
-    EXPECT_NE(t.planner->lastMessage().find("no path at resolution"), std::string::npos);
+    EXPECT_NE(t.planner->lastMessage().find("no path with every tension margin"), std::string::npos);
+    EXPECT_NE(t.planner->lastMessage().find("chart resolution r = 0.2"), std::string::npos);
     EXPECT_GT(t.planner->chartCount(), 100u);
     expectClosedCovering(*t.planner, [](std::mt19937 &rng) { return randomUnit(rng, 3); }, 0.01);
-    // the charts live in OMPL's atlas too
-    EXPECT_GE(t.space->getChartCount(), t.planner->chartCount());
+    // the charts enter OMPL's atlas when it is handed out (not during the search)
+    const unsigned int before = t.space->getChartCount();
+    ob::PlannerData data(t.ss->getSpaceInformation());
+    t.planner->getPlannerData(data);
+    unsigned int interior = 0;
+    for (std::size_t i = 0; i < t.planner->chartCount(); ++i)
+        interior += !t.planner->chartInfo(i).frontier;
+    EXPECT_GE(t.space->getChartCount(), before + interior);
+    EXPECT_EQ(data.numVertices(), t.planner->chartCount());
 }
 
 TEST(ContinuationTextbook, TorusAtlasClosesAndCovers)
@@ -251,7 +313,7 @@ TEST(PaperNoPath, AStarProvesNoPathWhileTheDiscretizationBaselineIsVerified)
     const auto r = planPaper("robot1_nopath", "atlas-astar");
     EXPECT_FALSE(r.solved);
     EXPECT_EQ(r.status, "Infeasible") << r.message;
-    EXPECT_NE(r.message.find("no path at resolution"), std::string::npos);
+    EXPECT_NE(r.message.find("no path with every tension margin"), std::string::npos) << r.message;
     // the discretisation baseline, as the paper criticises it: whatever it returns goes through the verifier
     const auto p = planPaper("robot1_nopath", "rrtconnect:pointwise-naive", 5.0);
     RecordProperty("pointwise_naive_status", p.status);
@@ -280,4 +342,123 @@ TEST(PaperMultiQuery, SecondQueryInsideTheAtlasNeedsNoNewCharts)
     EXPECT_TRUE(r2.verified);
     EXPECT_EQ(ctx.continuation()->chartCount(), charts) << r2.message;
     EXPECT_NE(r2.message.find("(0 new)"), std::string::npos) << r2.message;
+}
+
+// ----- what "Infeasible" proves (guarantees.md, "Infeasible by exhaustion") ------------------------------------
+
+namespace
+{
+    /// the torus (R = 2, r = 0.5) cut by |y| <= 1 falls apart into two pieces, around x = +2 and x = -2
+    struct CutTorus
+    {
+        std::shared_ptr<TorusConstraint> torus = std::make_shared<TorusConstraint>(2.0, 0.5);
+        Eigen::VectorXd lo = Eigen::Vector3d(-5, -1, -5), hi = Eigen::Vector3d(5, 1, 5);
+    };
+
+    ContinuationPlanner::ProofTerms torusTerms(const std::string &bounds)
+    {
+        ContinuationPlanner::ProofTerms t;
+        t.tensionClearance = 0;
+        t.lengthClearance = 0;
+        t.lengthUnit = "m";
+        t.bounds = bounds;
+        t.motionResolution = 0.01;
+        return t;
+    }
+}  // namespace
+
+TEST(ContinuationInfeasible, LimitedByTheBoundsAndSolvedWithoutThem)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    CutTorus c;
+    const Eigen::VectorXd start = c.torus->point(0, 0), goal = c.torus->point(M_PI, 0);
+    {
+        auto t = makeTextbook(c.torus, start, goal, 0.25, c.lo, c.hi);
+        t.planner->setProofTerms(torusTerms("|y| <= 1"));
+        EXPECT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(120.0)), ob::PlannerStatus::ABORT);
+        EXPECT_TRUE(t.planner->provedInfeasible()) << t.planner->lastMessage();
+        const std::string &m = t.planner->lastMessage();
+        EXPECT_NE(m.find("within bounds |y| <= 1"), std::string::npos) << m;
+        EXPECT_NE(m.find("tension margin >= 0 N and length margin >= 0 m"), std::string::npos) << m;
+        EXPECT_NE(m.find("motion resolution 0.01"), std::string::npos) << m;
+        // only the start's piece was covered: no chart near x = -2
+        for (std::size_t i = 0; i < t.planner->chartCount(); ++i)
+            EXPECT_GT(t.planner->chartInfo(i).centre[0], 0.0);
+    }
+    {
+        const Eigen::VectorXd wide = Eigen::Vector3d(5, 5, 5);
+        auto t = makeTextbook(c.torus, start, goal, 0.25, -wide, wide);
+        EXPECT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(120.0)), ob::PlannerStatus::EXACT_SOLUTION)
+            << t.planner->lastMessage();
+    }
+}
+
+TEST(ContinuationInfeasible, SecondQueryOnAReusedAtlas)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    CutTorus c;
+    const Eigen::VectorXd start = c.torus->point(0, 0);
+    auto t = makeTextbook(c.torus, start, c.torus->point(0.3, 1.0), 0.25, c.lo, c.hi);
+    ASSERT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(120.0)), ob::PlannerStatus::EXACT_SOLUTION);
+    const std::size_t charts = t.planner->chartCount();
+    // the other piece: the atlas of the first query is kept, grown to the whole piece, and the answer is a proof
+    ob::ScopedState<> s(t.space), g(t.space);
+    s->as<ob::ConstrainedStateSpace::StateType>()->copy(start);
+    g->as<ob::ConstrainedStateSpace::StateType>()->copy(c.torus->point(M_PI, 0));
+    t.ss->getProblemDefinition()->clearSolutionPaths();
+    t.ss->setStartAndGoalStates(s, g);
+    t.planner->clearQuery();
+    EXPECT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(120.0)), ob::PlannerStatus::ABORT);
+    EXPECT_TRUE(t.planner->provedInfeasible()) << t.planner->lastMessage();
+    EXPECT_GT(t.planner->chartCount(), charts);
+    // and a third query back into the piece is answered on the same atlas
+    g->as<ob::ConstrainedStateSpace::StateType>()->copy(c.torus->point(-0.3, 2.0));
+    t.ss->setStartAndGoalStates(s, g);
+    t.planner->clearQuery();
+    EXPECT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(120.0)), ob::PlannerStatus::EXACT_SOLUTION)
+        << t.planner->lastMessage();
+}
+
+TEST(ContinuationInfeasible, ChildWhoseMotionFromItsParentFailsIsExpandedAndConnected)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    // a membrane at x = 0 that straight motions can only cross at a shallow angle: many children made across it
+    // have an invalid motion from their parent, and are reached through neighbours beside them instead
+    auto motion = [](const Eigen::VectorXd &a, const Eigen::VectorXd &b) {
+        if (a[0] * b[0] >= 0)
+            return true;
+        return std::abs(b[0] - a[0]) <= 0.5 * (b - a).norm();
+    };
+    const Eigen::VectorXd none;
+    const Eigen::Vector3d start(1, 0, 0), goal(-1, 0, 0);
+    auto t = makeTextbook(std::make_shared<SphereConstraint>(3), start, goal, 0.2, none, none, motion);
+    ASSERT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(120.0)), ob::PlannerStatus::EXACT_SOLUTION)
+        << t.planner->lastMessage();
+    // every centre is valid: no chart is a frontier, whatever its parent's motion did
+    for (std::size_t i = 0; i < t.planner->chartCount(); ++i)
+        EXPECT_FALSE(t.planner->chartInfo(i).frontier) << "chart " << i;
+    const auto &path = t.ss->getSolutionPath();
+    for (std::size_t k = 1; k < path.getStateCount(); ++k)
+        EXPECT_TRUE(motion(PredicateMotionValidator::vec(path.getState(k - 1)),
+                           PredicateMotionValidator::vec(path.getState(k))))
+            << "segment " << k;
+}
+
+TEST(PaperClearance, InfeasibleOnlyBecauseOfTheClearance)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    problem::seedRandom(7);
+    auto pb = test::loadPaperProblem("robot1_qs_qg");
+    pb.clearanceTension = 0.005;  // N
+    {
+        problem::PlanningContext ctx(pb, "atlas-astar");
+        const auto r = problem::solve(ctx, 120);
+        EXPECT_EQ(r.status, "Infeasible") << r.message;
+    }
+    pb.clearanceTension = 0.001;
+    {
+        problem::PlanningContext ctx(pb, "atlas-astar");
+        const auto r = problem::solve(ctx, 120);
+        EXPECT_TRUE(r.verified) << r.status << ": " << r.message;
+    }
 }

@@ -1,11 +1,14 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
+#include <Eigen/QR>
 #include <ompl/base/Planner.h>
 #include <ompl/base/spaces/constraint/AtlasStateSpace.h>
 #include <ompl/datastructures/NearestNeighborsGNAT.h>
@@ -37,14 +40,17 @@ namespace cablenav::planning
     /// \brief The paper's planner (§4): Henderson's multiple-hypersphere continuation grows an atlas of the
     /// constraint manifold systematically from the start chart, guided by A* or Greedy Best-First, until the
     /// goal lies in a chart — or the start's component is covered with every chart closed, which proves that no
-    /// path exists at resolution r (reported by provedInfeasible(); solve() returns ABORT, OMPL 1.5.2 having no INFEASIBLE status). Runs on an ompl::base::AtlasStateSpace:
-    /// charts are created with the space's own newChart(), so the atlas is the one OMPL's samplers use; the
-    /// planner keeps, per chart, its radius and a polytope with explicit vertices (Polytope).
+    /// path exists at resolution r (reported by provedInfeasible(); solve() returns ABORT, OMPL 1.5.2 having no INFEASIBLE status). Runs on an ompl::base::AtlasStateSpace.
+    /// The planner keeps, per chart, its centre, tangent basis, radius and a polytope with explicit vertices
+    /// (Polytope); the charts are entered into OMPL's atlas (AtlasStateSpace::newChart, with OMPL's own
+    /// halfspaces) when the atlas is handed out — getPlannerData() or registerCharts() — not during the search.
     ///
-    /// Graph edges join neighbouring charts only if si->checkMotion() accepts the motion between their centres
-    /// (cablenav installs the pose-space motion validator there); children that fail it, or whose centre is
-    /// invalid (si->isValid: off M⁺, out of bounds, infeasible), become frontier charts: they bound their
-    /// neighbours' polytopes and are never expanded.
+    /// Graph edges join neighbouring charts (overlapping balls) whose centre motion si->checkMotion() accepts
+    /// (cablenav installs the pose-space motion validator there). Edges are validated lazily, when the search
+    /// first relaxes them, and the result is cached. Children whose centre is invalid (si->isValid: off M⁺, out
+    /// of bounds, infeasible) become frontier charts: they bound their neighbours' polytopes and are never
+    /// expanded. Every chart with a valid centre is expanded before "no path" is claimed, whether or not the
+    /// motion from its parent was valid (a failed straight motion proves nothing about the region).
     ///
     /// Periodic ambient coordinates (setPeriodicCoordinates) are compared modulo 2π everywhere a difference of
     /// states is taken; chart centres are stored with those coordinates wrapped to [-π, π).
@@ -111,13 +117,40 @@ namespace cablenav::planning
         {
             return smoothing_;
         }
-        void setPeriodicCoordinates(std::vector<int> coords)
-        {
-            periodic_ = std::move(coords);
-        }
+        void setPeriodicCoordinates(std::vector<int> coords);
         void setCostFunction(CostFunction c)
         {
             cost_ = std::move(c);
+        }
+
+        /// \brief What a proof of "no path" depends on besides the chart resolution: set by the planning context,
+        /// printed in the Infeasible message. A NaN / empty field is printed as "not stated".
+        struct ProofTerms
+        {
+            double tensionClearance = std::numeric_limits<double>::quiet_NaN();  ///< N, every tension margin >= it
+            double lengthClearance = std::numeric_limits<double>::quiet_NaN();   ///< length unit, every length margin >= it
+            std::string lengthUnit;        ///< e.g. "mm"
+            std::string bounds;            ///< the ambient bounds, e.g. "|p| <= 1100 mm, theta in [0, pi]"
+            double motionResolution = std::numeric_limits<double>::quiet_NaN();  ///< step of the motion check
+        };
+        void setProofTerms(ProofTerms t)
+        {
+            proofTerms_ = std::move(t);
+        }
+        const ProofTerms &getProofTerms() const
+        {
+            return proofTerms_;
+        }
+
+        /// \brief Enters every chart made so far into OMPL's atlas (AtlasStateSpace::newChart, which builds OMPL's
+        /// halfspaces against its nearby charts), so that OMPL's samplers see the atlas. Called by
+        /// getPlannerData(); the search itself does not pay for it. Idempotent.
+        void registerCharts() const;
+
+        /// \brief Motion checks of graph edges done so far (lazy: only edges the search relaxed).
+        std::size_t edgeChecks() const
+        {
+            return edgeChecks_;
         }
 
         /// \brief Why the last solve ended ("goal reached", "no path at resolution r = ..., N charts", ...).
@@ -139,9 +172,9 @@ namespace cablenav::planning
         {
             Eigen::VectorXd centre;  ///< ambient, periodic coordinates wrapped
             double radius = 0;
-            bool frontier = false;   ///< never expanded (invalid centre, or its motion from the parent failed)
+            bool frontier = false;   ///< never expanded (invalid centre)
             bool open = false;       ///< some polytope vertex outside the ball and not used up
-            std::vector<int> edges;  ///< graph neighbours
+            std::vector<int> edges;  ///< graph neighbours whose motion was checked and is valid (edges are lazy)
         };
         std::size_t chartCount() const
         {
@@ -164,15 +197,35 @@ namespace cablenav::planning
         void clipWithNeighbours(int j);
         bool expandOne(int i, int &child);
         bool isOpen(int i) const;
+        bool edgeValid(int c, std::size_t slot);
         bool motionValid(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
         bool stateValid(const Eigen::VectorXd &x) const;
         bool tangentBasis(const Eigen::VectorXd &x, Eigen::MatrixXd &basis) const;
         double cost(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
+        double distance(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
+        void differenceInto(const Eigen::VectorXd &a, const Eigen::VectorXd &b, Eigen::VectorXd &d) const;
         void wrap(Eigen::VectorXd &x) const;
-        int connectQueryState(const Eigen::VectorXd &x, const ompl::base::PlannerTerminationCondition &ptc);
+        bool inChart(int c, const Eigen::VectorXd &x) const;
+        int connectQueryState(const Eigen::VectorXd &x);
         std::vector<int> shortestPath(int from, int to) const;
         std::vector<Eigen::VectorXd> smooth(const std::vector<Eigen::VectorXd> &path) const;
         void freeDataStates() const;
+
+        // solve(), in steps
+        ompl::base::PlannerStatus::StatusType readQuery(Search &s);
+        int goalIn(Search &s, int c) const;
+        double heuristic(Search &s, int c) const;
+        double edgeCost(int c, std::size_t slot);
+        void push(Search &s, int c, double key);
+        void relax(Search &s, int c);
+        bool limitHit(Search &s, const ompl::base::PlannerTerminationCondition &ptc);
+        void connectCoveredGoal(Search &s);
+        void runSearch(Search &s, const ompl::base::PlannerTerminationCondition &ptc);
+        bool completeSearch(Search &s, const ompl::base::PlannerTerminationCondition &ptc);
+        bool checkAllClosed(const Search &s, std::string &why) const;
+        ompl::base::PlannerStatus reportNoPath(Search &s);
+        ompl::base::PlannerStatus extractPath(Search &s);
+        std::string resolutionText() const;
 
         ompl::base::AtlasStateSpace *atlas_ = nullptr;
         Strategy strategy_ = Strategy::AStar;
@@ -183,14 +236,31 @@ namespace cablenav::planning
         unsigned int maxCharts_ = magic::maxCharts;
         bool smoothing_ = true;
         std::vector<int> periodic_;
+        std::vector<char> isPeriodic_;
         CostFunction cost_;
         std::string message_;
         bool infeasible_ = false;
+        ProofTerms proofTerms_;
+        std::size_t edgeChecks_ = 0;
 
         std::vector<std::unique_ptr<Chart>> charts_;
         ompl::NearestNeighborsGNAT<int> nn_;
         unsigned int k_ = 0, n_ = 0;
         double maxRadius_ = 0;
         mutable std::vector<ompl::base::State *> dataStates_;
+
+        // workspaces (no heap allocation in the inner loops)
+        mutable ompl::base::State *stateA_ = nullptr, *stateB_ = nullptr;
+        mutable Eigen::VectorXd query_, dw_, bw_;  ///< nn query point; difference workspaces
+        std::vector<int> near_;
+        // (not ColPivHouseholderQR<MatrixXd> / PartialPivLU<MatrixXd>: libompl.so exports its own Eigen 3.3
+        // instances of those, whose layout differs from Eigen 3.4's; these types are not among its symbols)
+        using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+        Eigen::VectorXd d_, s_, x_, F_, rhs_, plane_;
+        Eigen::MatrixXd J_, basis_;
+        RowMatrix A_;
+        mutable Eigen::MatrixXd Jc_, Q_;
+        mutable Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
+        Eigen::PartialPivLU<RowMatrix> lu_;
     };
 }  // namespace cablenav::planning

@@ -198,5 +198,11 @@ namespace cablenav::planning
         double b_ = 0.0;     ///< offset of the clip in progress
 
         mutable std::vector<HeapEntry> heap_;
+
+        // clip() workspaces, reused so that a clip allocates nothing once they have grown
+        std::vector<std::size_t> outside_, onPlane_, face_, heavy_, on_;
+        std::vector<std::pair<std::size_t, std::size_t>> crossing_;
+        std::vector<int> keyBuf_, key_, test_, common_;   ///< linkNewFace: the (k-2)-keys, flat
+        std::vector<std::size_t> keyOwner_, keyOrder_, group_, comb_;
     };
 }  // namespace cablenav::planning
