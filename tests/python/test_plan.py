@@ -75,7 +75,7 @@ def test_gbf_needs_fewer_charts_than_astar(robot1):
 def test_no_path_query_is_proved_infeasible():
     r = cablenav.plan(ROBOT1_NOPATH, "atlas-astar", time_limit=60, seed=1)
     assert r.status == "Infeasible"
-    assert "no path at resolution" in r.message and "all closed" in r.message
+    assert "no path with every tension margin" in r.message and "chart resolution r = " in r.message and "all closed" in r.message
     assert not r.solved and not r.verified
     assert r.path.shape == (0, 6) and math.isnan(r.min_margin) and math.isnan(r.length) and r.first_violation is None
     assert r.charts > 100
