@@ -172,6 +172,9 @@ def main():
     ap.add_argument("--workdir", default=os.path.join(tempfile.gettempdir(), "cablenav-compare"),
                     help="where the temporary worktrees and their builds go")
     ap.add_argument("--no-build", action="store_true", help="reuse existing builds")
+    ap.add_argument("--head-exe", help="use this cablenav_benchmark for the head instead of building it (e.g. "
+                    "build/cpp/benchmarks/cablenav_benchmark, RelWithDebInfo: slower than Release, so the ratios "
+                    "are conservative)")
     a = ap.parse_args()
     if a.runs < 1:
         fail("--runs: expected a positive integer")
@@ -180,6 +183,9 @@ def main():
 
     builds = []
     for rev in (base, a.head):
+        if rev is a.head and a.head_exe:
+            builds.append(("head-exe", os.path.abspath(a.head_exe)))
+            continue
         label, src = prepare(rev, a.workdir)
         bdir = os.path.join(src, "build", "release") if rev is None else os.path.join(src, "build-release")
         exe = os.path.join(bdir, "benchmarks", "cablenav_benchmark")

@@ -135,6 +135,8 @@ namespace cablenav::planning
         F_.resize(co);
         rhs_.resize(n_);
         plane_.resize(k_);
+        y_.resize(k_);
+        g_.resize(k_);
         A_.resize(n_, n_);
         J_.resize(co, n_);
         Jc_.resize(co, n_);
@@ -314,8 +316,11 @@ namespace cablenav::planning
         const auto diag = qr_.matrixQR().diagonal().cwiseAbs();
         if (!(diag.minCoeff() > 1e-10 * diag.maxCoeff()))
             return false;
-        Q_ = qr_.householderQ();
-        basis = Q_.rightCols(k_);
+        // the last k columns of Q (an orthonormal basis of the null space of J): Q applied to [0; I_k], without
+        // forming the n × n Q
+        basis.setZero(n_, k_);
+        basis.bottomRows(k_).setIdentity();
+        basis.applyOnTheLeft(qr_.householderQ());
         return true;
     }
 
@@ -427,31 +432,9 @@ namespace cablenav::planning
         plane_ = c.P->vertex(v);
         plane_ *= c.r / plane_.norm();
 
-        // psi: Newton projection of x_i + Φ s onto M keeping Φᵀ(x - x_i) = s
-        const auto &con = atlas_->getConstraint();
-        const unsigned int co = n_ - k_;
         d_ = c.x;
         d_.noalias() += c.phi * plane_;  // the point on the tangent plane
-        x_ = d_;
-        bool converged = false;
-        for (unsigned int it = 0; it < con->getMaxIterations() && x_.allFinite(); ++it)
-        {
-            con->function(x_, F_);
-            if (F_.norm() <= con->getTolerance())
-            {
-                converged = true;
-                break;
-            }
-            con->jacobian(x_, J_);
-            A_.topRows(co) = J_;
-            A_.bottomRows(k_) = c.phi.transpose();
-            rhs_.head(co) = F_;
-            s_ = -plane_;
-            s_.noalias() += c.phi.transpose() * (x_ - c.x);
-            rhs_.tail(k_) = s_;
-            lu_.compute(A_);
-            x_ -= lu_.solve(rhs_);
-        }
+        const bool converged = psi(c, plane_);
         bool ok = converged && x_.allFinite() && (x_ - d_).norm() <= epsilon_;
         if (ok && tangentBasis(x_, basis_))
         {
@@ -494,6 +477,54 @@ namespace cablenav::planning
         if (cc.P->isVertex(v) && !cc.P->isUsed(v) && cc.P->vertex(v).norm() > cc.r)
             cc.P->markUsed(v);
         return true;
+    }
+
+    bool ContinuationPlanner::psi(const Chart &c, const Eigen::VectorXd &s)
+    {
+        // ψ_i(s): the point x of M with Φᵀ(x - x_i) = s, started at x_i + Φ s (in d_); result in x_
+        const auto &con = atlas_->getConstraint();
+        const double tol = con->getTolerance();
+        const unsigned int maxIt = con->getMaxIterations();
+        if (lift_)
+        {
+            // M is a graph x(y) over the first k coordinates: G(y) = Φᵀ(x(y) - x_i) - s, whose derivative at the
+            // centre is Φᵀ Φ Φ_y⁻¹ = Φ_y⁻¹ (Φ_y: the first k rows of Φ), so the chord step is Δy = -Φ_y G
+            y_ = d_.head(k_);
+            for (unsigned int it = 0; it < maxIt; ++it)
+            {
+                if (!lift_(y_, x_) || !x_.allFinite())
+                    break;
+                g_ = -s;
+                g_.noalias() += c.phi.transpose() * (x_ - c.x);
+                if (g_.norm() <= tol)
+                {
+                    con->function(x_, F_);
+                    if (F_.norm() <= tol)
+                        return true;
+                    break;
+                }
+                y_.noalias() -= c.phi.topRows(k_) * g_;
+            }
+        }
+        // Newton on the ambient system [F(x); Φᵀ(x - x_i) - s] = 0
+        const unsigned int co = n_ - k_;
+        x_ = d_;
+        for (unsigned int it = 0; it < maxIt && x_.allFinite(); ++it)
+        {
+            con->function(x_, F_);
+            if (F_.norm() <= tol)
+                return true;
+            con->jacobian(x_, J_);
+            A_.topRows(co) = J_;
+            A_.bottomRows(k_) = c.phi.transpose();
+            rhs_.head(co) = F_;
+            g_ = -s;
+            g_.noalias() += c.phi.transpose() * (x_ - c.x);
+            rhs_.tail(k_) = g_;
+            lu_.compute(A_);
+            x_ -= lu_.solve(rhs_);
+        }
+        return false;
     }
 
     bool ContinuationPlanner::inChart(int ci, const Eigen::VectorXd &x) const
