@@ -135,7 +135,6 @@ namespace cablenav::planning
         F_.resize(co);
         rhs_.resize(n_);
         plane_.resize(k_);
-        y_.resize(k_);
         g_.resize(k_);
         A_.resize(n_, n_);
         J_.resize(co, n_);
@@ -485,27 +484,6 @@ namespace cablenav::planning
         const auto &con = atlas_->getConstraint();
         const double tol = con->getTolerance();
         const unsigned int maxIt = con->getMaxIterations();
-        if (lift_)
-        {
-            // M is a graph x(y) over the first k coordinates: G(y) = Φᵀ(x(y) - x_i) - s, whose derivative at the
-            // centre is Φᵀ Φ Φ_y⁻¹ = Φ_y⁻¹ (Φ_y: the first k rows of Φ), so the chord step is Δy = -Φ_y G
-            y_ = d_.head(k_);
-            for (unsigned int it = 0; it < maxIt; ++it)
-            {
-                if (!lift_(y_, x_) || !x_.allFinite())
-                    break;
-                g_ = -s;
-                g_.noalias() += c.phi.transpose() * (x_ - c.x);
-                if (g_.norm() <= tol)
-                {
-                    con->function(x_, F_);
-                    if (F_.norm() <= tol)
-                        return true;
-                    break;
-                }
-                y_.noalias() -= c.phi.topRows(k_) * g_;
-            }
-        }
         // Newton on the ambient system [F(x); Φᵀ(x - x_i) - s] = 0
         const unsigned int co = n_ - k_;
         x_ = d_;
@@ -1069,6 +1047,11 @@ namespace cablenav::planning
 
     void ContinuationPlanner::registerCharts() const
     {
+        // OMPL's charts are made without OMPL's halfspaces (setSeparated(false) while they are entered): the
+        // separation is this planner's polytopes; OMPL's halfspaces against every chart within 2 rho of OMPL's
+        // atlas would cost more than the whole search, and most of the process memory (docs/decisions.md)
+        const bool separated = atlas_->isSeparated();
+        atlas_->setSeparated(false);
         for (const auto &c : charts_)
         {
             if (c->frontier || c->registered)
@@ -1086,6 +1069,7 @@ namespace cablenav::planning
                 // OMPL could not make its chart there (its own projection failed): the search's chart stays
             }
         }
+        atlas_->setSeparated(separated);
     }
 
     void ContinuationPlanner::getPlannerData(ob::PlannerData &data) const

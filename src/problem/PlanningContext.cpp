@@ -1,5 +1,6 @@
 #include "cablenav/problem/PlanningContext.h"
 
+#include <sstream>
 #include <ompl/base/ConstrainedSpaceInformation.h>
 #include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/base/goals/GoalStates.h>
@@ -235,6 +236,20 @@ namespace cablenav::problem
         p->setCostFunction([motion, cost, m](const Eigen::VectorXd &a, const Eigen::VectorXd &b) {
             return cost(motion.pose(a.head(m)), motion.pose(b.head(m)));
         });
+        // what an Infeasible answer depends on (guarantees.md): clearances, bounds, motion resolution
+        planning::ContinuationPlanner::ProofTerms t;
+        t.tensionClearance = task_.clearance().tension;
+        t.lengthClearance = task_.clearance().length;
+        t.lengthUnit = problem_.units;
+        Eigen::VectorXd lo, hi;
+        motion.bounds(task_.positionBound(), lo, hi);
+        std::ostringstream b;
+        for (Eigen::Index j = 0; j < lo.size(); ++j)
+            b << (j ? ", " : "") << motion.names()[j] << " in [" << lo[j] << ", " << hi[j] << "]";
+        b << " (position bound " << task_.positionBound() << " " << problem_.units << ")";
+        t.bounds = b.str();
+        t.motionResolution = task_.checker()->resolution();
+        p->setProofTerms(t);
         return p;
     }
 

@@ -454,6 +454,11 @@ TEST(PaperClearance, InfeasibleOnlyBecauseOfTheClearance)
         problem::PlanningContext ctx(pb, "atlas-astar");
         const auto r = problem::solve(ctx, 120);
         EXPECT_EQ(r.status, "Infeasible") << r.message;
+        // the statement names the clearance, the bounds and the motion resolution it depends on
+        EXPECT_NE(r.message.find("every tension margin >= 0.005 N and length margin >= "), std::string::npos)
+            << r.message;
+        EXPECT_NE(r.message.find("within bounds phi in ["), std::string::npos) << r.message;
+        EXPECT_NE(r.message.find("and motion resolution "), std::string::npos) << r.message;
     }
     pb.clearanceTension = 0.001;
     {

@@ -123,18 +123,6 @@ namespace cablenav::planning
             cost_ = std::move(c);
         }
 
-        /// \brief Lift of a point y of R^k onto M: fills x (x.head(k) = y) and returns true, or returns false
-        /// where M has no point over y (e.g. an infeasible pose).
-        using LiftFunction = std::function<bool(const Eigen::Ref<const Eigen::VectorXd> &y, Eigen::Ref<Eigen::VectorXd> x)>;
-        /// \brief Declares M a graph over its first k ambient coordinates (the motion coordinates of the navigation
-        /// manifold), with a closed-form lift. ψ then iterates on y (a chord Newton with the chart's own tangent,
-        /// one lift per step) instead of Newton on the whole ambient system; where it does not converge the
-        /// ambient Newton runs as without a lift, so the charts are the same up to the projection tolerance.
-        void setGraphLift(LiftFunction f)
-        {
-            lift_ = std::move(f);
-        }
-
         /// \brief What a proof of "no path" depends on besides the chart resolution: set by the planning context,
         /// printed in the Infeasible message. A NaN / empty field is printed as "not stated".
         struct ProofTerms
@@ -154,8 +142,8 @@ namespace cablenav::planning
             return proofTerms_;
         }
 
-        /// \brief Enters every chart made so far into OMPL's atlas (AtlasStateSpace::newChart, which builds OMPL's
-        /// halfspaces against its nearby charts), so that OMPL's samplers see the atlas. Called by
+        /// \brief Enters every chart made so far into OMPL's atlas (AtlasStateSpace::newChart, without OMPL's
+        /// halfspaces: the separation is this planner's polytopes), so that OMPL's samplers see the atlas. Called by
         /// getPlannerData(); the search itself does not pay for it. Idempotent.
         void registerCharts() const;
 
@@ -251,7 +239,6 @@ namespace cablenav::planning
         std::vector<int> periodic_;
         std::vector<char> isPeriodic_;
         CostFunction cost_;
-        LiftFunction lift_;
         std::string message_;
         bool infeasible_ = false;
         ProofTerms proofTerms_;
@@ -270,7 +257,7 @@ namespace cablenav::planning
         // (not ColPivHouseholderQR<MatrixXd> / PartialPivLU<MatrixXd>: libompl.so exports its own Eigen 3.3
         // instances of those, whose layout differs from Eigen 3.4's; these types are not among its symbols)
         using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-        Eigen::VectorXd d_, s_, x_, F_, rhs_, plane_, y_, g_;
+        Eigen::VectorXd d_, s_, x_, F_, rhs_, plane_, g_;
         Eigen::MatrixXd J_, basis_;
         RowMatrix A_;
         mutable Eigen::MatrixXd Jc_, Q_;
