@@ -35,6 +35,17 @@ target_include_directories(cablenav_model PUBLIC
 target_link_libraries(cablenav_model PUBLIC Eigen3::Eigen)
 add_library(cablenav::model ALIAS cablenav_model)
 
+# collision: FCL distance queries and conservative advancement for obstacles, cables and the platform body; assimp
+# reads meshes
+find_package(fcl REQUIRED)
+find_package(assimp REQUIRED)
+add_library(cablenav_collision
+  src/collision/TriangleMesh.cpp
+  src/collision/Shape.cpp
+  src/collision/CollisionChecker.cpp)
+target_link_libraries(cablenav_collision PUBLIC cablenav_model PRIVATE fcl assimp::assimp)
+add_library(cablenav::collision ALIAS cablenav_collision)
+
 # manifold: the navigation constraints (OMPL base), motion constraints, pose-space motion checks
 add_library(cablenav_manifold
   src/manifold/MotionMap.cpp
@@ -55,15 +66,17 @@ add_library(cablenav::planning ALIAS cablenav_planning)
 # problem: problem files, and (from the manifold issue on) setups and verification
 add_library(cablenav_problem
   src/problem/ProblemFile.cpp
+  src/problem/GeometryKeys.cpp
+  src/problem/CollisionMotion.cpp
   src/problem/PlanningContext.cpp
   src/problem/PathVerifier.cpp
   src/problem/Planning.cpp
   src/problem/Benchmark.cpp)
 target_compile_definitions(cablenav_problem PRIVATE CABLENAV_VERSION="${PROJECT_VERSION}")
-target_link_libraries(cablenav_problem PUBLIC cablenav_planning PRIVATE Boost::program_options)
+target_link_libraries(cablenav_problem PUBLIC cablenav_planning cablenav_collision PRIVATE Boost::program_options)
 add_library(cablenav::problem ALIAS cablenav_problem)
 
-set(CABLENAV_LIBRARIES cablenav_model cablenav_manifold cablenav_planning cablenav_problem)
+set(CABLENAV_LIBRARIES cablenav_model cablenav_collision cablenav_manifold cablenav_planning cablenav_problem)
 
 include(GNUInstallDirs)
 if(CABLENAV_BUILD_TESTS)
@@ -79,7 +92,7 @@ endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-foreach(t model manifold planning problem ompl)
+foreach(t model collision manifold planning problem ompl)
   set_target_properties(cablenav_${t} PROPERTIES EXPORT_NAME ${t})
 endforeach()
 install(TARGETS ${CABLENAV_LIBRARIES} cablenav_ompl EXPORT cablenavTargets
@@ -87,7 +100,7 @@ install(TARGETS ${CABLENAV_LIBRARIES} cablenav_ompl EXPORT cablenavTargets
 install(DIRECTORY include/cablenav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT cablenavTargets NAMESPACE cablenav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cablenav)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/cablenavConfig.cmake.in
-  "@PACKAGE_INIT@\ninclude(CMakeFindDependencyMacro)\nfind_dependency(Eigen3)\nfind_dependency(Boost COMPONENTS program_options)\ninclude(\"\${CMAKE_CURRENT_LIST_DIR}/cablenavTargets.cmake\")\n")
+  "@PACKAGE_INIT@\ninclude(CMakeFindDependencyMacro)\nfind_dependency(Eigen3)\nfind_dependency(fcl)\nfind_dependency(assimp)\nfind_dependency(Boost COMPONENTS program_options)\ninclude(\"\${CMAKE_CURRENT_LIST_DIR}/cablenavTargets.cmake\")\n")
 configure_package_config_file(${CMAKE_CURRENT_BINARY_DIR}/cablenavConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/cablenavConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cablenav)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cablenavConfigVersion.cmake COMPATIBILITY SameMajorVersion)

@@ -12,6 +12,7 @@
 
 #include "cablenav/Errors.h"
 #include "cablenav/model/Pose.h"
+#include "cablenav/problem/GeometryKeys.h"
 
 namespace po = boost::program_options;
 
@@ -327,11 +328,11 @@ namespace cablenav::problem
             const bool inProblem = k.rfind("problem.", 0) == 0;
             if (inProblem)
                 k = k.substr(8);
-            else if (known.count(k) == 0 && k.find('.') != std::string::npos)
+            else if (known.count(k) == 0 && !isGeometryKey(k) && k.find('.') != std::string::npos)
                 section = k.substr(0, k.find('.'));
             if (section.empty())
             {
-                if (known.count(k) == 0)
+                if (known.count(k) == 0 && !isGeometryKey(k))
                     throw ProblemFileError(file, k, "unknown key in [problem] (see the README for the key list)");
                 if (keys.count(k))
                     throw ProblemFileError(file, k, "given twice");
@@ -462,6 +463,20 @@ namespace cablenav::problem
                     throw ProblemFileError(file, k, "expected a number >= 0, got \"" + r.str(k) + "\"");
                 (std::string(k) == "clearance.tension" ? pb.clearanceTension : pb.clearanceLength) = v;
             }
+        pb.geometry = parseGeometry(keys, file);
+        if (pb.geometry)
+        {
+            try
+            {
+                pb.collision = std::make_shared<collision::CollisionChecker>(pb.model, *pb.geometry);
+            }
+            catch (const InputError &e)
+            {
+                const std::string m = e.what();  // "what: expected ..."
+                throw ProblemFileError(file, keys.count("collision.anchor_exclusion") ? "collision.anchor_exclusion" : "cable.radius",
+                                       m.substr(m.find(": ") == std::string::npos ? 0 : m.find(": ") + 2));
+            }
+        }
         return pb;
     }
 

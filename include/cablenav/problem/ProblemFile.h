@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cablenav/collision/CollisionChecker.h"
 #include "cablenav/model/HexapodModel.h"
 #include "cablenav/model/Types.h"
 
@@ -72,6 +73,10 @@ namespace cablenav::problem
         std::vector<std::pair<std::string, std::string>> sectionList;
         /// every [problem] key as given in the file (after comment stripping)
         std::map<std::string, std::string> keys;
+        /// obstacles, platform body, cable radius (GeometryKeys.h); null without geometry keys
+        std::shared_ptr<const collision::SceneGeometry> geometry;
+        /// FCL checker of that geometry (null without geometry): states and motions must also be collision-free
+        std::shared_ptr<const collision::CollisionChecker> collision;
 
         /// \brief Number of pose coordinates the motion leaves free (6, 6 - fixed, 2 or 3 on the sphere).
         unsigned int motionDimension() const;
