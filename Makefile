@@ -57,7 +57,12 @@ demo: python
 	$(VENV)/bin/cablenav verify benchmarks/problems/robot1_qs_qg.cfg demo/robot1_path.csv > demo/robot1_verify.json
 	$(VENV)/bin/cablenav plot benchmarks/problems/robot1_qs_qg.cfg demo/robot1_path.csv --atlas demo/robot1_atlas.csv --output demo/robot1_atlas.png
 	$(VENV)/bin/cablenav plot benchmarks/problems/robot1_qs_qg.cfg demo/robot1_path.csv --atlas demo/robot1_atlas.csv --polar --output demo/robot1_atlas_polar.png
+	$(VENV)/bin/cablenav plan benchmarks/problems/robot1_box_blocked.cfg --planner atlas-astar --seed 1 \
+	  --output demo/robot1_box_path.csv > demo/robot1_box_plan.json
+	$(VENV)/bin/cablenav show benchmarks/problems/robot1_box_blocked.cfg demo/robot1_box_path.csv \
+	  --output demo/robot1_box_3d.png --animate demo/robot1_box_3d.gif
 	@echo "demo: wrote demo/robot1_path.csv (verified: demo/robot1_verify.json), demo/robot1_atlas.png (Fig. 10 with the tension envelope), demo/robot1_atlas_polar.png (Fig. 11), demo/robot1_slice.png (Fig. 9)"
+	@echo "demo: wrote demo/robot1_box_path.csv (planned around an obstacle: demo/robot1_box_plan.json), demo/robot1_box_3d.png and demo/robot1_box_3d.gif (3-D view and animation)"
 
 # the paper's Table 1 with every planner (about an hour here), and its quick variant (run_count 2, 3 s limits)
 table1: python

@@ -4,3 +4,6 @@ install(TARGETS cablenav_benchmark RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 add_executable(bench_constraint bench_constraint.cpp)
 target_link_libraries(bench_constraint PRIVATE cablenav::problem)
+
+add_executable(bench_collision bench_collision.cpp)
+target_link_libraries(bench_collision PRIVATE cablenav::problem)

@@ -43,6 +43,7 @@ from ._core import (
     wrap_angle,
 )
 from ._version import __version__
+from .show import show  # 3-D view (the module stays importable as `from cablenav.show import ...`)
 from .planning import (
     Atlas,
     Constraint,
@@ -71,6 +72,7 @@ __all__ = [
     "SphereTask",
     "Verification",
     "__version__",
+    "show",
     "evaluate",
     "get_log_level",
     "load_problem",

@@ -518,6 +518,78 @@ def run_plot(args) -> int:
     return 0
 
 
+# --------------------------------------------------------------------------------------------------- show
+
+
+def _pose_option(text: str) -> List[float]:
+    parts = text.split(",")
+    try:
+        values = [float(v) for v in parts]
+    except ValueError:
+        values = []
+    if len(values) != 6 or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"expected 6 comma-separated numbers x,y,z,phi,theta,sigma, got {text!r}")
+    return values
+
+
+def add_show(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "show",
+        help="3-D view of the robot, its cables and the obstacles (a picture, and an animation of a path)",
+        description="Draw the robot in 3-D: base anchors and winches, the platform (its body if the problem gives "
+        "platform.shape), the cables coloured by their tension margin (red: at a limit, green: a quarter of the "
+        "tension range or more), the obstacles, and the path of the platform's origin. With PATH.csv: a few poses "
+        "along the path (earlier ones faint, --ghosts); with --pose: that pose; otherwise the start (and the goal "
+        "faint). The title says whether the drawn pose is collision-free (FCL). --animate OUT.gif|OUT.mp4 plays the "
+        "path with a strip of the tension envelope below that follows the current pose.",
+    )
+    p.add_argument("problem", metavar="PROBLEM.cfg", help="problem file")
+    p.add_argument("path", metavar="PATH.csv", nargs="?", help="a path (header x,y,z,phi,theta,sigma)")
+    p.add_argument("--pose", type=_pose_option, metavar="x,y,z,phi,theta,sigma", help="draw this pose")
+    p.add_argument("--output", "-o", metavar="OUT.png", help="picture to write (.png, .svg or .pdf)")
+    p.add_argument("--animate", metavar="OUT.gif", help="animation of the path to write (.gif or .mp4)")
+    p.add_argument("--ghosts", type=int, default=5, help="earlier path poses drawn faint (default 5)")
+    p.add_argument("--frames", type=int, default=60, help="frames of the animation (default 60)")
+    p.add_argument("--dpi", type=int, default=120, help="resolution of the picture (default 120)")
+    p.set_defaults(run=run_show)
+    return p
+
+
+def run_show(args) -> int:
+    from .show import Scene, animate, figure
+
+    if args.output is None and args.animate is None:
+        raise CliError("show: expected --output OUT.png and/or --animate OUT.gif")
+    if args.output is not None and os.path.splitext(args.output)[1].lower() not in (".png", ".svg", ".pdf"):
+        raise CliError(f"show: --output: expected a file name ending in .png, .svg or .pdf, got {args.output!r}")
+    if args.animate is not None and os.path.splitext(args.animate)[1].lower() not in (".gif", ".mp4"):
+        raise CliError(f"show: --animate: expected a file name ending in .gif or .mp4, got {args.animate!r}")
+    if args.animate is not None and args.path is None:
+        raise CliError("show: --animate: expected a PATH.csv to play")
+    if args.pose is not None and args.path is not None and args.animate is None:
+        raise CliError("show: give either PATH.csv or --pose for the picture, not both")
+    if not 0 <= args.ghosts <= 100:
+        raise CliError(f"show: --ghosts: expected an integer in [0, 100], got {args.ghosts}")
+    if not 2 <= args.frames <= 2000:
+        raise CliError(f"show: --frames: expected an integer in [2, 2000], got {args.frames}")
+    if not 10 <= args.dpi <= 1200:
+        raise CliError(f"show: --dpi: expected an integer in [10, 1200], got {args.dpi}")
+    problem = _core.load_problem(args.problem)
+    poses = _core.read_path_csv(args.path) if args.path is not None else None
+    scene = Scene(problem)
+    if args.output is not None:
+        still = np.asarray([args.pose]) if args.pose is not None else (
+            poses if poses is not None else np.asarray([problem.goal, problem.start]))
+        fig = figure(scene, still, ghosts=args.ghosts)
+        os.makedirs(os.path.dirname(os.path.abspath(args.output)), exist_ok=True)
+        fig.savefig(args.output, dpi=args.dpi, bbox_inches="tight")
+        print(f"show: {problem.name}: {len(still)} poses -> {args.output}")
+    if args.animate is not None:
+        n = animate(scene, poses, args.animate, frames=args.frames)
+        print(f"show: {problem.name}: {n} frames -> {args.animate}")
+    return 0
+
+
 # ------------------------------------------------------------------------------------------------- driver
 
 #: the subcommands, in --help order; each adds its parser and sets run=
@@ -589,7 +661,7 @@ def add_report(sub) -> argparse.ArgumentParser:
     return p
 
 
-COMMANDS: Sequence[Callable] = (add_evaluate, add_slice, add_plan, add_verify, add_plot, add_bench, add_report)
+COMMANDS: Sequence[Callable] = (add_evaluate, add_slice, add_plan, add_verify, add_plot, add_bench, add_report, add_show)
 
 
 def build_parser() -> ArgumentParser:

@@ -1141,6 +1141,7 @@ namespace cablenav::python
 namespace cablenav::python
 {
     void bind_benchmark(nb::module_ &m);  // benchmark.cpp
+    void bind_collision(nb::module_ &m);  // collision.cpp
 }
 
 NB_MODULE(_core, m)
@@ -1152,4 +1153,5 @@ NB_MODULE(_core, m)
     cablenav::python::bind_planning(m);
     cablenav::python::bind_problem(m);
     cablenav::python::bind_benchmark(m);
+    cablenav::python::bind_collision(m);
 }

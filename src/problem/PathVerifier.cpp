@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "cablenav/Errors.h"
@@ -13,9 +14,15 @@ namespace cablenav::problem
 {
     std::string PathVerification::describeViolation() const
     {
-        if (check.valid)
+        if (check.valid && collisionFree)
             return "";
         std::ostringstream s;
+        if (!collisionFree && (check.valid || collisionSegment < firstViolationSegment ||
+                               (collisionSegment == firstViolationSegment && collision.at <= check.firstViolationAt)))
+        {
+            s << "segment " << collisionSegment << ": collision: " << collision.describe();
+            return s.str();
+        }
         s << "segment " << firstViolationSegment << " (t = " << check.firstViolationAt << ") at pose ("
           << check.firstViolationPose.transpose() << "): "
           << (check.firstViolationIndex < 0 ? "singular screw Jacobian" : model::marginName(check.firstViolationIndex))
@@ -78,6 +85,26 @@ namespace cablenav::problem
                 break;
         }
         v.feasible = v.check.valid;
+        if (problem.collision)
+        {
+            // every straight pose segment by conservative advancement (also past a margin violation: the
+            // verifier names the first problem of each kind)
+            v.collisionChecked = true;
+            v.minObstacleDistance = std::numeric_limits<double>::infinity();
+            for (std::size_t k = 0; k < std::max<std::size_t>(1, poses.size() - 1); ++k)
+            {
+                const auto c = problem.collision->checkPoses(poses[k], poses[std::min(k + 1, poses.size() - 1)]);
+                v.minObstacleDistance = std::min(v.minObstacleDistance, c.minDistance);
+                v.collision = c;
+                if (!c.valid)
+                {
+                    v.collisionFree = false;
+                    v.collisionSegment = k;
+                    break;
+                }
+            }
+            v.feasible = v.feasible && v.collisionFree;
+        }
         v.length = pathLength(problem, poses);
         return v;
     }

@@ -54,7 +54,13 @@ namespace cablenav::problem
             r.message = cp->lastMessage();
             r.charts = cp->chartCount();  // frontier charts too (OMPL's atlas holds the interior ones)
             if (cp->provedInfeasible())
+            {
                 r.status = "Infeasible";
+                if (ctx.problem().collision)
+                    r.message += "; obstacles included: the searched set is also collision-free (" +
+                                 std::to_string(ctx.problem().collision->pairCount()) +
+                                 " pairs of bodies checked with FCL, motions by conservative advancement)";
+            }
         }
         if (r.solved)
         {

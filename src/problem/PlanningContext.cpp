@@ -48,6 +48,7 @@
 #include "cablenav/Errors.h"
 #include "cablenav/model/Pose.h"
 #include "cablenav/planning/ContinuationPlanner.h"
+#include "cablenav/problem/CollisionMotion.h"
 #include "cablenav/problem/PathVerifier.h"
 
 namespace ob = ompl::base;
@@ -170,9 +171,12 @@ namespace cablenav::problem
                     if (!y.allFinite() || (y.array() < lo_.array()).any() || (y.array() > hi_.array()).any())
                         return false;
                 }
-                model::computeFeasibility(*ctx_.problem().model, ctx_.pose(s), data_);
-                // margins above the clearances (on the constrained spaces the barrier bounds say the same)
-                return data_.feasible && (data_.margins - ctx_.checker()->requiredMargins()).minCoeff() > 0;
+                const Pose q = ctx_.pose(s);
+                model::computeFeasibility(*ctx_.problem().model, q, data_);
+                // margins above the clearances (on the constrained spaces the barrier bounds say the same), and
+                // no contact between platform, cables and obstacles (FCL) when the problem has geometry
+                return data_.feasible && (data_.margins - ctx_.checker()->requiredMargins()).minCoeff() > 0 &&
+                       collisionFree(ctx_.problem(), q);
             }
 
         private:
@@ -199,14 +203,24 @@ namespace cablenav::problem
                     ++invalid_;
                     return false;
                 }
-                const bool ok = ctx_.checker()->checkMotion(ctx_.motionCoordinates(s1), ctx_.motionCoordinates(s2)).valid;
+                const Eigen::VectorXd y1 = ctx_.motionCoordinates(s1), y2 = ctx_.motionCoordinates(s2);
+                const bool ok = ctx_.checker()->checkMotion(y1, y2).valid &&
+                                checkCollisionMotion(ctx_.problem(), ctx_.motion(), y1, y2).valid;
                 ok ? ++valid_ : ++invalid_;
                 return ok;
             }
 
             bool checkMotion(const ob::State *s1, const ob::State *s2, std::pair<ob::State *, double> &lastValid) const override
             {
-                const auto r = ctx_.checker()->checkMotion(ctx_.motionCoordinates(s1), ctx_.motionCoordinates(s2));
+                auto r = ctx_.checker()->checkMotion(ctx_.motionCoordinates(s1), ctx_.motionCoordinates(s2));
+                // the first contact of the motion counts as its first violation (conservative advancement)
+                const auto c = checkCollisionMotion(ctx_.problem(), ctx_.motion(), ctx_.motionCoordinates(s1),
+                                                    ctx_.motionCoordinates(s2));
+                if (!c.valid && (r.valid || c.at < r.firstViolationAt))
+                {
+                    r.valid = false;
+                    r.firstViolationAt = c.at;
+                }
                 if (r.valid && si_->isValid(s2))
                 {
                     ++valid_;
@@ -219,7 +233,9 @@ namespace cablenav::problem
                     double t = r.valid ? 0.9 : std::max(0.0, r.firstViolationAt - 0.05);
                     si_->getStateSpace()->interpolate(s1, s2, t, lastValid.first);
                     if (t <= 0 || !si_->isValid(lastValid.first) ||
-                        !ctx_.checker()->checkMotion(ctx_.motionCoordinates(s1), ctx_.motionCoordinates(lastValid.first)).valid)
+                        !ctx_.checker()->checkMotion(ctx_.motionCoordinates(s1), ctx_.motionCoordinates(lastValid.first)).valid ||
+                        !checkCollisionMotion(ctx_.problem(), ctx_.motion(), ctx_.motionCoordinates(s1),
+                                              ctx_.motionCoordinates(lastValid.first)).valid)
                     {
                         si_->copyState(lastValid.first, s1);
                         t = 0;
@@ -573,6 +589,13 @@ namespace cablenav::problem
                 const std::string why = c->liftFailure(q);
                 if (!why.empty())
                     throw InputError(problem_.file + ": " + what + ": " + why);
+                if (problem_.collision)
+                {
+                    const auto pc = problem_.collision->checkPose(q);
+                    if (pc.collides)
+                        throw InputError(problem_.file + ": " + what + ": expected a collision-free pose, but " +
+                                         pc.bodyA + " and " + pc.bodyB + " are in contact");
+                }
             }
             if (constrained() && !constraint_)
                 constraint_ = c;

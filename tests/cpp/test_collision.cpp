@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -362,4 +363,70 @@ TEST(Collision, PlatformRadiusBoundsTheBody)
     sph.placement.translation() = Vec3(3, 4, 0);
     EXPECT_NEAR(sph.maxDistanceFromOrigin(), 10.0, 1e-12);
     EXPECT_NEAR(CollisionChecker::angularSpeedBound(model::Orientation::TiltTorsion, 0.1, -0.2, 0.3), 0.1 + 0.2 + 0.2, 1e-15);
+}
+
+namespace
+{
+    std::string robot1Text(const std::string &extra)
+    {
+        std::ifstream in(test::problemPath("robot1_qs_qg"));
+        std::stringstream s;
+        s << in.rdbuf() << extra;
+        return s.str();
+    }
+
+    std::string parseError(const std::string &extra)
+    {
+        std::istringstream in(robot1Text(extra));
+        try
+        {
+            problem::parseProblem(in, "case.cfg");
+        }
+        catch (const ProblemFileError &e)
+        {
+            return e.what();
+        }
+        return "";
+    }
+}  // namespace
+
+TEST(GeometryKeys, ParsedIntoTheProblem)
+{
+    std::istringstream in(robot1Text("obstacle.wall = box 0 0 200 10 20 30 0 0 0.5\nobstacle.ball = sphere 1 2 3 4\n"
+                                     "obstacle.post = cylinder 0 0 0 5 10\nplatform.shape = cylinder 120 5\n"
+                                     "platform.offset = 0 0 3\ncable.radius = 0.5\ncollision.cable_platform = false\n"));
+    const auto pb = problem::parseProblem(in, "case.cfg");
+    ASSERT_TRUE(pb.geometry);
+    ASSERT_TRUE(pb.collision);
+    ASSERT_EQ(pb.geometry->obstacles.size(), 3u);
+    EXPECT_EQ(pb.geometry->obstacles[2].name, "wall");  // by name
+    EXPECT_EQ(pb.geometry->obstacles[2].shape.kind, Shape::Kind::Box);
+    EXPECT_NEAR(pb.geometry->obstacles[2].shape.size[2], 30, 0);
+    EXPECT_NEAR(Vec3(pb.geometry->obstacles[2].shape.placement.translation()).z(), 200, 0);
+    ASSERT_TRUE(pb.geometry->platform);
+    EXPECT_EQ(pb.geometry->platform->kind, Shape::Kind::Cylinder);
+    EXPECT_DOUBLE_EQ(pb.geometry->cableRadius, 0.5);
+    EXPECT_TRUE(pb.geometry->cableCable);  // default once geometry is given
+    EXPECT_FALSE(pb.geometry->cablePlatform);
+    // 3 obstacles x 7 bodies + 15 cable pairs
+    EXPECT_EQ(pb.collision->pairCount(), 3u * 7u + 15u);
+    // without geometry keys: nothing to check
+    EXPECT_FALSE(test::loadPaperProblem("robot1_qs_qg").collision);
+}
+
+TEST(GeometryKeys, BadInputNamesFileKeyAndExpectedForm)
+{
+    EXPECT_EQ(parseError("obstacle.w = cone 1 2 3\n").rfind("case.cfg: obstacle.w: expected one of box", 0), 0u)
+        << parseError("obstacle.w = cone 1 2 3\n");
+    EXPECT_EQ(parseError("obstacle.w = box 1 2 3 4 5\n").rfind("case.cfg: obstacle.w: expected \"box CX CY CZ SX SY SZ", 0), 0u);
+    EXPECT_EQ(parseError("obstacle.w = box 1 2 3 4 0 5\n").rfind("case.cfg: obstacle.w: expected positive sizes", 0), 0u);
+    EXPECT_EQ(parseError("obstacle.w = sphere 1 2 3 -1\n").rfind("case.cfg: obstacle.w: expected positive sizes", 0), 0u);
+    EXPECT_EQ(parseError("obstacle.w = mesh no_such.stl\n").rfind("case.cfg: obstacle.w: expected a readable mesh file", 0), 0u);
+    EXPECT_EQ(parseError("platform.offset = 0 0 1\n").rfind("case.cfg: platform.offset: expected together with platform.shape", 0), 0u);
+    EXPECT_EQ(parseError("platform.shape = box 1 2\n").rfind("case.cfg: platform.shape: expected \"box SX SY SZ\"", 0), 0u);
+    EXPECT_EQ(parseError("cable.radius = -1\n").rfind("case.cfg: cable.radius: expected 1 number >= 0", 0), 0u);
+    EXPECT_EQ(parseError("collision.cables = yes\n").rfind("case.cfg: collision.cables: expected true | false", 0), 0u);
+    EXPECT_EQ(parseError("collision.anchor_exclusion = 60\n").rfind("case.cfg: collision.anchor_exclusion: expected less than half", 0), 0u)
+        << parseError("collision.anchor_exclusion = 60\n");
+    EXPECT_EQ(parseError("obstacles.w = box 0 0 0 1 1 1\n").rfind("case.cfg: obstacles.w: unknown key", 0), 0u);
 }

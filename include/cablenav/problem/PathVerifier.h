@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "cablenav/collision/CollisionChecker.h"
 #include "cablenav/manifold/PoseMotionChecker.h"
 #include "cablenav/problem/ProblemFile.h"
 
@@ -18,6 +19,13 @@ namespace cablenav::problem
         std::size_t firstViolationSegment = 0;  ///< segment index of the first violation (if any)
         double length = 0;              ///< path length in the problem's cost metric
         double motionResidual = 0;      ///< largest distance of a pose from the motion constraint
+        /// geometry (when the problem has some): every segment checked by conservative advancement; feasible then
+        /// also requires collisionFree
+        bool collisionChecked = false;
+        bool collisionFree = true;
+        collision::MotionCollision collision;   ///< the first collision (or, if none, the last segment's check)
+        std::size_t collisionSegment = 0;       ///< segment index of the first collision
+        double minObstacleDistance = 0;         ///< smallest distance between two bodies found (length unit)
 
         /// \brief One-line description of the first violation ("" if none).
         std::string describeViolation() const;
