@@ -167,7 +167,7 @@ namespace cablenav::python
             "collision-free), or the first contact (at, pose, bodies).");
         // the verifier's collision fields, on the class core.cpp binds
         nb::object property = nb::module_::import_("builtins").attr("property");
-        nb::object cls = nb::type<PathVerification>();
+        nb::object cls = nb::borrow(nb::type<PathVerification>());
         cls.attr("collision_checked") =
             property(nb::cpp_function([](const PathVerification &v) { return v.collisionChecked; }, nb::is_method()));
         cls.attr("collision_free") =

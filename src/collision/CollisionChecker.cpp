@@ -22,7 +22,17 @@ namespace cablenav::collision
     {
         using GeometryPtr = std::shared_ptr<fcl::CollisionGeometryd>;
 
+        GeometryPtr makePrimitive(const Shape &s);
+
+        /// the FCL geometry with its local bounding box and sphere (aabb_center, aabb_radius) computed
         GeometryPtr makeGeometry(const Shape &s)
+        {
+            GeometryPtr g = makePrimitive(s);
+            g->computeLocalAABB();
+            return g;
+        }
+
+        GeometryPtr makePrimitive(const Shape &s)
         {
             switch (s.kind)
             {
@@ -69,6 +79,9 @@ namespace cablenav::collision
         {
             int a, b;
             bool cutBaseA = false, cutPlatformA = false, cutBaseB = false, cutPlatformB = false;
+            /// two cables whose shared anchor is one point: their cut pieces are rays from it, whose distance
+            /// 2δ·sin(α/2) − 2r depends on the angle α between them only
+            bool coincident = false;
         };
 
         std::vector<GeometryPtr> obstacleGeometry;
@@ -151,6 +164,8 @@ namespace cablenav::collision
                     Impl::Pair p{1 + i, 1 + k};
                     p.cutBaseA = p.cutBaseB = sb;
                     p.cutPlatformA = p.cutPlatformB = sp;
+                    const double same = magic::sharedAnchorTolerance * L;
+                    p.coincident = (sb && (a[i] - a[k]).norm() <= same) || (sp && (b[i] - b[k]).norm() <= same);
                     im.pairs.push_back(p);
                 }
         }
@@ -241,6 +256,52 @@ namespace cablenav::collision
         }
     }  // namespace
 
+    namespace
+    {
+        double pointSegmentDistance(const Vec3 &x, const Vec3 &p0, const Vec3 &p1)
+        {
+            const Vec3 d = p1 - p0;
+            const double dd = d.squaredNorm();
+            const double t = dd > 0 ? std::clamp((x - p0).dot(d) / dd, 0.0, 1.0) : 0.0;
+            return (x - (p0 + t * d)).norm();
+        }
+
+        /// A lower bound of a pair's distance from bounding spheres (FCL's local bounding sphere of the rigid
+        /// bodies, aabb_center / aabb_radius) without a narrow-phase query; -inf for cable pairs.
+        template <class Im, class Frame, class Pair>
+        double pairLowerBound(const Im &im, const SceneGeometry &g, const Frame &f, const Pair &p)
+        {
+            auto sphere = [&](int idx, Vec3 &c, double &r) {
+                if (idx == platformBody)
+                {
+                    c = f.platform * im.platformGeometry->aabb_center;
+                    r = im.platformGeometry->aabb_radius;
+                    return true;
+                }
+                if (idx >= firstObstacle)
+                {
+                    const auto &geom = *im.obstacleGeometry[idx - firstObstacle];
+                    c = im.obstacleTransform[idx - firstObstacle] * geom.aabb_center;
+                    r = geom.aabb_radius;
+                    return true;
+                }
+                return false;
+            };
+            Vec3 ca, cb;
+            double ra = 0, rb = 0;
+            const bool sa = sphere(p.a, ca, ra), sb = sphere(p.b, cb, rb);
+            if (sa && sb)
+                return (ca - cb).norm() - ra - rb;
+            if (sa || sb)
+            {
+                // the whole cable (a superset of its piece) against the sphere
+                const int i = (sa ? p.b : p.a) - 1;
+                return pointSegmentDistance(sa ? ca : cb, f.base[i], f.end[i]) - (sa ? ra : rb) - g.cableRadius;
+            }
+            return -std::numeric_limits<double>::infinity();
+        }
+    }  // namespace
+
     PoseCollision CollisionChecker::checkPose(const Pose &q, bool stopAtContact) const
     {
         const auto &im = *impl_;
@@ -261,6 +322,8 @@ namespace cablenav::collision
         r.distance = std::numeric_limits<double>::infinity();
         for (const auto &p : im.pairs)
         {
+            if (stopAtContact && pairLowerBound(im, geometry_, f, p) > contactTol_)
+                continue;  // cannot be in contact
             bool empty = false;
             const double d = pairDistance(im, geometry_, exclusion_, f, p, empty);
             ++r.queries;
@@ -337,10 +400,27 @@ namespace cablenav::collision
             return (cut ? 3.0 : 1.0) * (v + im.anchorRadius[idx - 1] * w);
         };
         std::vector<double> rate(n), lb(n, -std::numeric_limits<double>::infinity());
+        // cable lengths bounded below over the whole motion (from its start)
+        std::array<double, numCables> lengthMin{};
+        {
+            const Pose q0 = curve(0.0);
+            const Mat3 R = model::rotation(model_->orientation(), q0[3], q0[4], q0[5]);
+            for (int i = 0; i < numCables; ++i)
+                lengthMin[i] = (q0.head<3>() + R * model_->platform()[i] - model_->base()[i]).norm() -
+                               (v + im.anchorRadius[i] * w);
+        }
         for (std::size_t k = 0; k < n; ++k)
         {
             const auto &p = im.pairs[k];
             rate[k] = bodySpeed(p.a, p.cutBaseA || p.cutPlatformA) + bodySpeed(p.b, p.cutBaseB || p.cutPlatformB);
+            const int i = p.a - 1, j = p.b - 1;
+            if (p.coincident && lengthMin[i] > 2 * exclusion_ && lengthMin[j] > 2 * exclusion_)
+            {
+                // d = 2δ sin(α/2) − 2r changes by at most δ |Δα|; the direction of a cable of length >= Lmin whose
+                // moving end moves by B turns by at most asin(B / Lmin) <= (π/2) B / Lmin
+                const double ci = v + im.anchorRadius[i] * w, cj = v + im.anchorRadius[j] * w;
+                rate[k] = std::min(rate[k], exclusion_ * 0.5 * M_PI * (ci / lengthMin[i] + cj / lengthMin[j]));
+            }
         }
         // every step keeps each pair at least this far apart (> 0, so that no contact is possible in the step).
         // After a recomputation lb = d - safety > contactTol - safety > margin. Steps towards a contact keep the
@@ -375,6 +455,15 @@ namespace cablenav::collision
                             f.end[i] = q.head<3>() + R * model_->platform()[i];
                         }
                         frameReady = true;
+                    }
+                    // a bounding-sphere bound that lasts for the rest of the motion spares the FCL query
+                    const double cheap = pairLowerBound(im, geometry_, f, im.pairs[k]);
+                    if (cheap - safety_ - margin > rate[k] * (1.0 - t))
+                    {
+                        lb[k] = cheap - safety_;
+                        if (rate[k] > 0)
+                            h = std::min(h, (lb[k] - margin) / rate[k]);
+                        continue;
                     }
                     bool empty = false;
                     const double d = pairDistance(im, geometry_, exclusion_, f, im.pairs[k], empty);

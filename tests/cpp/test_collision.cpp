@@ -430,3 +430,45 @@ TEST(GeometryKeys, BadInputNamesFileKeyAndExpectedForm)
         << parseError("collision.anchor_exclusion = 60\n");
     EXPECT_EQ(parseError("obstacles.w = box 0 0 0 1 1 1\n").rfind("case.cfg: obstacles.w: unknown key", 0), 0u);
 }
+
+TEST(Collision, SharedAnchorMotionsAgreeWithDenseSampling)
+{
+    // Robot 1 (anchors coincide in pairs) with thick cables: the pairs sharing an anchor use the angle rate bound;
+    // a motion proven free has no interference at 400 dense poses, a refuted one names a pose in contact
+    auto pb = test::loadPaperProblem("robot1_qs_qg");
+    SceneGeometry g;
+    g.cableCable = true;
+    g.cableRadius = 1.0;
+    g.anchorExclusion = 10.0;
+    CollisionChecker chk(pb.model, g);
+    std::mt19937 rng(8);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int proven = 0, refuted = 0;
+    for (int trial = 0; trial < 80; ++trial)
+    {
+        Pose q0 = pb.start, q1;
+        q0[3] = M_PI * u(rng);
+        q0[4] = 1.2 + 0.5 * u(rng);
+        q1 = q0;
+        q1[3] += 0.6 * u(rng);
+        q1[4] += 0.4 * u(rng);
+        if (chk.checkPose(q0).collides)
+            continue;
+        const auto mc = chk.checkPoses(q0, q1);
+        ASSERT_FALSE(mc.undecided);
+        if (mc.valid)
+        {
+            ++proven;
+            for (int s = 0; s <= 400; ++s)
+                ASSERT_FALSE(chk.checkPose(q0 + (s / 400.0) * (q1 - q0)).collides) << "trial " << trial;
+        }
+        else
+        {
+            ++refuted;
+            const auto pc = chk.checkPose(mc.pose, false);
+            EXPECT_TRUE(pc.collides || pc.distance <= chk.contactTolerance()) << "trial " << trial;
+        }
+    }
+    EXPECT_GT(proven, 5);
+    EXPECT_GT(refuted, 5);
+}
