@@ -29,7 +29,9 @@ add_library(cablenav_model
   src/model/WrenchEllipsoid.cpp
   src/model/HexapodModel.cpp
   src/model/Feasibility.cpp
-  src/model/Evaluate.cpp)
+  src/model/Evaluate.cpp
+  src/model/SphereTask.cpp
+  src/model/PoseCost.cpp)
 target_include_directories(cablenav_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(cablenav_model PUBLIC Eigen3::Eigen)
@@ -52,8 +54,13 @@ add_library(cablenav_manifold
   src/manifold/NavigationConstraint.cpp
   src/manifold/FullNavigationConstraint.cpp
   src/manifold/Factory.cpp
-  src/manifold/PoseMotionChecker.cpp)
-target_link_libraries(cablenav_manifold PUBLIC cablenav_model cablenav::ompl)
+  src/manifold/PoseMotionChecker.cpp
+  src/manifold/StateCoordinates.cpp
+  src/manifold/NavigationValidityChecker.cpp
+  src/manifold/PoseSpaceMotionValidator.cpp
+  src/manifold/CollisionMotion.cpp
+  src/manifold/MotionCoordinateProjection.cpp)
+target_link_libraries(cablenav_manifold PUBLIC cablenav_model cablenav_collision cablenav::ompl)
 add_library(cablenav::manifold ALIAS cablenav_manifold)
 
 # planning: the continuation planner (A*, GBF) on OMPL's atlas, its polytopes
@@ -67,7 +74,10 @@ add_library(cablenav::planning ALIAS cablenav_planning)
 add_library(cablenav_problem
   src/problem/ProblemFile.cpp
   src/problem/GeometryKeys.cpp
-  src/problem/CollisionMotion.cpp
+  src/problem/PlannerRegistry.cpp
+  src/problem/Parameters.cpp
+  src/problem/TaskSpace.cpp
+  src/problem/Query.cpp
   src/problem/PlanningContext.cpp
   src/problem/PathVerifier.cpp
   src/problem/Planning.cpp

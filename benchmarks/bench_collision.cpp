@@ -2,16 +2,21 @@
 // beside the cost of the wrench-feasibility check of the same motion (PoseMotionChecker), in one run, one thread.
 // Motions: random straight pose segments of the problem's motion (slice / sphere) starting at random feasible
 // poses near the start-goal line, of length up to 0.1 ambient units.
-// Usage: bench_collision [PROBLEM_DIR]
+// Then the planning time of Robot 1 qs -> qg with one box that does not block the path (robot1_box_clear) beside
+// the obstacle-free problem (robot1_qs_qg), atlas-astar, alternating runs in this one process.
+// Usage: bench_collision [PROBLEM_DIR] [RUNS]
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <random>
 #include <string>
 
 #include "cablenav/manifold/PoseMotionChecker.h"
 #include "cablenav/model/Feasibility.h"
-#include "cablenav/problem/CollisionMotion.h"
-#include "cablenav/problem/PlanningContext.h"
+#include "cablenav/manifold/CollisionMotion.h"
+#include "cablenav/problem/Planning.h"
+#include "cablenav/problem/TaskSpace.h"
 
 using namespace cablenav;
 using Clock = std::chrono::steady_clock;
@@ -43,7 +48,7 @@ int main(int argc, char **argv)
             for (int k = 0; k < y0.size(); ++k)
                 y0[k] += 0.3 * u(rng);
             model::computeFeasibility(*pb.model, motion.pose(y0), d);
-            if (!d.feasible || !problem::collisionFree(pb, motion.pose(y0)))
+            if (!d.feasible || pb.collision->checkPose(motion.pose(y0)).collides)
                 continue;
             Eigen::VectorXd y1 = y0;
             for (int k = 0; k < y1.size(); ++k)
@@ -57,7 +62,7 @@ int main(int argc, char **argv)
         auto t1 = Clock::now();
         for (const auto &[a, b] : motions)
         {
-            const auto c = problem::checkCollisionMotion(pb, motion, a, b);
+            const auto c = manifold::checkCollisionMotion(*pb.collision, motion, a, b);
             okC += c.valid;
             queries += c.queries;
             steps += c.steps;
@@ -69,5 +74,27 @@ int main(int argc, char **argv)
         std::printf("%-26s %6zu %6zu %16.1f %16.1f %7.2f %12.1f %10.1f   (valid: wrench %zu, collision %zu)\n", name,
                     pb.collision->pairCount(), motions.size(), w, c, c / w, queries / n, steps / n, okW, okC);
     }
+    const int runs = argc > 2 ? std::atoi(argv[2]) : 3;
+    const auto freePb = problem::loadProblem(dir + "/robot1_qs_qg.cfg");
+    const auto boxPb = problem::loadProblem(dir + "/robot1_box_clear.cfg");
+    std::vector<double> tf, tb;
+    std::size_t cf = 0, cb = 0;
+    for (int k = 0; k < runs; ++k)
+        for (int which = 0; which < 2; ++which)
+        {
+            problem::seedRandom(1 + k);
+            problem::PlanningContext ctx(which == 0 ? freePb : boxPb, "atlas-astar");
+            const auto r = problem::solve(ctx, 60.0);
+            (which == 0 ? tf : tb).push_back(r.time);
+            (which == 0 ? cf : cb) = r.charts;
+            if (!r.verified)
+                std::printf("run %d %s: %s (not verified)\n", k, which == 0 ? "free" : "box", r.status.c_str());
+        }
+    std::sort(tf.begin(), tf.end());
+    std::sort(tb.begin(), tb.end());
+    const double mf = tf[tf.size() / 2], mb = tb[tb.size() / 2];
+    std::printf("\nplanning robot1 qs->qg, atlas-astar, %d runs each (median): obstacle-free %.3f s (%zu charts), one "
+                "non-blocking box %.3f s (%zu charts): ratio %.2f\n",
+                runs, mf, cf, mb, cb, mb / mf);
     return 0;
 }

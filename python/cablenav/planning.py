@@ -178,6 +178,16 @@ class Verification:
     poses: int
     motion_residual: float
     resolution: float
+    # geometry (problems with obstacle.* / platform.shape / cable keys): every segment proven collision-free by
+    # conservative advancement, or the first collision (its description, segment, pose, bodies); feasible then
+    # also requires collision_free
+    collision_checked: bool = False
+    collision_free: bool = True
+    first_collision: Optional[str] = None
+    first_collision_segment: Optional[int] = None
+    first_collision_pose: Optional[np.ndarray] = None
+    first_collision_bodies: Optional[List[str]] = None
+    min_obstacle_distance: Optional[float] = None
 
     @property
     def verified(self) -> bool:
@@ -229,6 +239,24 @@ def _verification(problem: Problem, q: np.ndarray, v, resolution: float) -> Veri
         poses=int(v.poses),
         motion_residual=float(v.motion_residual),
         resolution=float(resolution),
+        **_collision_fields(v),
+    )
+
+
+def _collision_fields(v) -> Dict[str, object]:
+    """The verifier's collision result (see Verification)."""
+    if not v.collision_checked:
+        return {}
+    c = v.collision
+    hit = not v.collision_free
+    return dict(
+        collision_checked=True,
+        collision_free=bool(v.collision_free),
+        first_collision=f"segment {int(v.collision_segment)}: {c['description']}" if hit else None,
+        first_collision_segment=int(v.collision_segment) if hit else None,
+        first_collision_pose=np.array(c["pose"]) if hit else None,
+        first_collision_bodies=list(c["bodies"]) if hit else None,
+        min_obstacle_distance=float(v.min_obstacle_distance) if math.isfinite(v.min_obstacle_distance) else None,
     )
 
 

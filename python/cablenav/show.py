@@ -199,7 +199,7 @@ def _setup_axes(ax, scene: Scene, poses: np.ndarray) -> None:
     ax.set_xlabel(f"x ({u})")
     ax.set_ylabel(f"y ({u})")
     ax.set_zlabel(f"z ({u}, down)")
-    ax.view_init(elev=-150, azim=-60)
+    ax.view_init(elev=18, azim=-55)
 
 
 def _colorbar(fig, ax):
