@@ -22,43 +22,39 @@ ROBOT2_BLOCKED = PROBLEMS / "robot2_box_blocked.cfg"
 # --------------------------------------------------------------------------- an independent geometric check
 
 
-def _segment_points(a: np.ndarray, e: np.ndarray, n: int) -> np.ndarray:
-    t = np.linspace(0.0, 1.0, n)[:, None]
-    return a + t * (e - a)
-
-
 def _box_distance(points: np.ndarray, placement: np.ndarray, size: np.ndarray) -> np.ndarray:
-    """Exact distance of points to a solid box (0 inside)."""
+    """Exact distance of points (..., 3) to a solid box (0 inside)."""
     local = (points - placement[:3, 3]) @ placement[:3, :3]
     excess = np.maximum(np.abs(local) - 0.5 * size, 0.0)
-    return np.linalg.norm(excess, axis=1)
+    return np.linalg.norm(excess, axis=-1)
 
 
-def _segment_segment_distance(p0, p1, q0, q1) -> float:
-    """Closest distance of two segments (clamped closed form, with a fine search over one parameter as backup)."""
-    s = np.linspace(0, 1, 2001)[:, None]
-    P = p0 + s * (p1 - p0)
-    d = q1 - q0
-    t = np.clip(((P - q0) @ d) / max(d @ d, 1e-300), 0, 1)[:, None]
-    return float(np.min(np.linalg.norm(P - (q0 + t * d), axis=1)))
-
-
-def independent_cable_box_clearance(problem, poses: np.ndarray, samples_per_cable: int = 600) -> float:
-    """Smallest distance between any cable axis and any box obstacle over the poses, minus the cable radius:
-    points along every cable against each box in numpy (no FCL). Sampling error <= half the point spacing."""
+def independent_cable_box_clearance(problem, poses: np.ndarray) -> float:
+    """Smallest distance between any cable axis and any box obstacle over the poses, minus the cable radius, in
+    numpy without FCL: the distance of the point a + s (e - a) to a convex box is convex in s, so a golden-section
+    search over s in [0, 1] (80 steps: the bracket shrinks below 1e-16) finds each segment's minimum."""
     g = _core.collision_geometry(problem)
     a = np.asarray(problem.base_anchors, dtype=float)
     b = np.asarray(problem.platform_anchors, dtype=float)
-    best = np.inf
+    ends = []
     for q in poses:
         R = np.asarray(_core.rotation(float(q[3]), float(q[4]), float(q[5]), problem.orientation))
-        ends = q[:3] + b @ R.T
-        for o in g["obstacles"]:
-            assert o["kind"] == "box"
-            T, size = np.asarray(o["placement"]), np.asarray(o["size"])
-            for i in range(6):
-                pts = _segment_points(a[i], ends[i], samples_per_cable)
-                best = min(best, float(_box_distance(pts, T, size).min()) - g["cable_radius"])
+        ends.append(q[:3] + b @ R.T)
+    E = np.asarray(ends)  # (K, 6, 3)
+    best = np.inf
+    gr = (np.sqrt(5) - 1) / 2
+    for o in g["obstacles"]:
+        assert o["kind"] == "box"
+        T, size = np.asarray(o["placement"]), np.asarray(o["size"])
+        f = lambda s: _box_distance(a + s[..., None] * (E - a), T, size)  # noqa: E731
+        lo, hi = np.zeros(E.shape[:2]), np.ones(E.shape[:2])
+        for _ in range(80):
+            m1, m2 = hi - gr * (hi - lo), lo + gr * (hi - lo)
+            left = f(m1) < f(m2)
+            hi = np.where(left, m2, hi)
+            lo = np.where(left, lo, m1)
+        d = np.minimum(np.minimum(f(lo), f(hi)), np.minimum(f(np.zeros_like(lo)), f(np.ones_like(lo))))
+        best = min(best, float(d.min()) - g["cable_radius"])
     return best
 
 
@@ -109,12 +105,9 @@ def test_blocked_query_is_solved_around_the_obstacle(blocked_plan):
     step = 0.0005
     q = dense(np.asarray(r.path), step=step)
     assert not any(_core.collision_check_pose(pb, p)["collides"] for p in q[::5])
-    # the sampled clearance overestimates the true one by at most half the point spacing along a cable plus half
-    # the largest move of a cable point between two dense poses (|dangles| <= step each: |omega| <= 3 step)
-    n = 2000
-    spacing = float(np.max(pb.length_limits)) / (n - 1)
+    # between two dense poses a cable point moves at most 3 step |b| (|dangles| <= step each: |omega| <= 3 step)
     move = 3 * step * float(np.linalg.norm(np.asarray(pb.platform_anchors), axis=1).max())
-    assert independent_cable_box_clearance(pb, q, n) > 0.5 * spacing + 0.5 * move
+    assert independent_cable_box_clearance(pb, q) > 0.5 * move
     # and each output segment by conservative advancement
     for q0, q1 in zip(r.path[:-1], r.path[1:]):
         assert _core.collision_check_motion(pb, q0, q1)["valid"]
@@ -134,13 +127,11 @@ def test_robot2_blocked_query_is_solved_around_the_obstacle():
     r = cablenav.plan(pb, "atlas-astar", time_limit=60, seed=1)
     assert r.solved and r.verified, r.message
     q = dense(np.asarray(r.path), step=0.001)
-    n = 2000
-    spacing = float(np.max(pb.length_limits)) / (n - 1)
-    # sphere-task path poses are densified already (output step); between them the straight pose segments
+    # between two dense poses a cable point moves at most |dp| + 3 step |b|
     move = 3 * 0.001 * float(np.linalg.norm(np.asarray(pb.platform_anchors), axis=1).max()) + float(
         np.max(np.linalg.norm(np.diff(q[:, :3], axis=0), axis=1))
     )
-    assert independent_cable_box_clearance(pb, q, n) > 0.5 * spacing + 0.5 * move
+    assert independent_cable_box_clearance(pb, q) > 0.5 * move
 
 
 def test_cable_interference_case_avoids_the_crossing(write_problem):
@@ -247,9 +238,10 @@ def test_show_picture_and_animation(tmp_path, cablenav_cli):
     png, gif = tmp_path / "robot.png", tmp_path / "robot.gif"
     r = cablenav_cli("show", BLOCKED, path, "--output", png, "--animate", gif, "--frames", "4", timeout=180)
     assert r.returncode == 0, r.stderr
-    assert Image.open(png).size[0] > 300
-    im = Image.open(gif)
-    assert im.n_frames == 4
+    with Image.open(png) as im:
+        assert im.size[0] > 300
+    with Image.open(gif) as im:
+        assert im.n_frames == 4
     r = cablenav_cli("show", BLOCKED, "--pose", ",".join(map(str, pb.goal)), "--output", tmp_path / "g.png")
     assert r.returncode == 0, r.stderr
     assert_one_line_error(cablenav_cli("show", BLOCKED, "--pose", "1,2,3", "--output", png), "--pose")
