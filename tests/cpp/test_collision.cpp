@@ -300,7 +300,9 @@ TEST(Collision, ConservativeAdvancementAgreesWithDenseSampling)
         Pose q0, q1;
         q0 << 40 * u(rng), 40 * u(rng), 380 + 40 * u(rng), 0.5 * u(rng), 0.3 + 0.2 * u(rng), 0.2 * u(rng);
         q1 = q0;
-        q1.head<3>() += Vec3(150 * u(rng), 150 * u(rng), 60 * u(rng));
+        // every other motion a pure rotation (the angular part of the bound alone), else both
+        if (trial % 2 == 0)
+            q1.head<3>() += Vec3(150 * u(rng), 150 * u(rng), 60 * u(rng));
         q1.tail<3>() += Vec3(0.6 * u(rng), 0.3 * u(rng), 0.4 * u(rng));
         if (chk.checkPose(q0).collides)
             continue;
