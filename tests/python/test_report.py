@@ -187,7 +187,11 @@ def test_paper_comparison(written):
 
 def test_published_tables_name_our_problems():
     names = {p.stem for p in PROBLEMS_DIR.glob("*.cfg")}
-    assert set(rp.PAPER_TABLE1) == names
+    # the geometry cases of issue 12 (obstacles, cable interference) are ours, not the paper's
+    geometry = {p.stem for p in PROBLEMS_DIR.glob("*.cfg") if cablenav._core.collision_geometry(cablenav.load_problem(p))}
+    assert geometry == {"robot1_box_blocked", "robot1_box_clear", "robot1_box_impossible", "robot1_cable_interference",
+                        "robot2_box_blocked"}
+    assert set(rp.PAPER_TABLE1) == names - geometry
     assert set(rp.REFERENCE_IMPL) <= names
     assert rp.PAPER_TABLE1["robot1_nopath"] is None
     assert rp.PAPER_TABLE1["robot2_q1_q2"] == {"gbf": 12, "astar": 2}
