@@ -42,6 +42,7 @@ from ._core import (
 )
 from ._version import __version__
 from .corridor import Corridor, det_j_certificate, widest_corridor
+from .show import show  # 3-D view (the module stays importable as `from cablenav.show import ...`)
 from .planning import (
     Atlas,
     Constraint,
@@ -73,6 +74,7 @@ __all__ = [
     "Verification",
     "__version__",
     "det_j_certificate",
+    "show",
     "evaluate",
     "get_log_level",
     "load_problem",

@@ -13,7 +13,8 @@
     X(planning)  /* planning.cpp: the continuation planner's charts */                                                 \
     X(problem)   /* problem.cpp: problem files, verification, PlanningContext, solve */                                \
     X(benchmark) /* benchmark.cpp: run_benchmark, version */                                                    \
-    X(corridor)  /* corridor.cpp: det_j_certificate, widest_corridor */
+    X(corridor)  /* corridor.cpp: det_j_certificate, widest_corridor */                                         \
+    X(collision) /* collision.cpp: geometry of a problem, collision queries for the 3-D view */
 
 namespace cablenav::python
 {

@@ -43,8 +43,11 @@ namespace cablenav::manifold
             if (!y.allFinite() || (y.array() < lo_.array()).any() || (y.array() > hi_.array()).any())
                 return false;
         }
-        model::computeFeasibility(checker_->model(), checker_->motion().pose(y), data_);
-        // margins above the clearances (on the constrained spaces the barrier bounds say the same)
-        return data_.feasible && (data_.margins - checker_->requiredMargins()).minCoeff() > 0;
+        const Pose q = checker_->motion().pose(y);
+        model::computeFeasibility(checker_->model(), q, data_);
+        // margins above the clearances (on the constrained spaces the barrier bounds say the same), and no contact
+        // between platform, cables and obstacles when there is geometry
+        return data_.feasible && (data_.margins - checker_->requiredMargins()).minCoeff() > 0 &&
+               (!collision_ || !collision_->checkPose(q).collides);
     }
 }  // namespace cablenav::manifold

@@ -1,4 +1,5 @@
 #include "cablenav/manifold/PoseSpaceMotionValidator.h"
+#include "cablenav/manifold/CollisionMotion.h"
 
 #include <algorithm>
 
@@ -15,6 +16,22 @@ namespace cablenav::manifold
     {
     }
 
+    SegmentCheck PoseSpaceMotionValidator::check(const Eigen::VectorXd &y1, const Eigen::VectorXd &y2) const
+    {
+        SegmentCheck r = checker_->checkMotion(y1, y2);
+        if (collision_ && r.valid)
+        {
+            const auto c = checkCollisionMotion(*collision_, checker_->motion(), y1, y2);
+            if (!c.valid)
+            {
+                r.valid = false;
+                r.firstViolationAt = c.at;
+                r.firstViolationPose = c.pose;
+            }
+        }
+        return r;
+    }
+
     bool PoseSpaceMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2) const
     {
         if (!si_->isValid(s2))
@@ -22,7 +39,7 @@ namespace cablenav::manifold
             ++invalid_;
             return false;
         }
-        const bool ok = checker_->checkMotion(coordinates_(s1), coordinates_(s2)).valid;
+        const bool ok = check(coordinates_(s1), coordinates_(s2)).valid;
         ok ? ++valid_ : ++invalid_;
         return ok;
     }
@@ -30,7 +47,7 @@ namespace cablenav::manifold
     bool PoseSpaceMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2,
                                                std::pair<ob::State *, double> &lastValid) const
     {
-        const auto r = checker_->checkMotion(coordinates_(s1), coordinates_(s2));
+        const auto r = check(coordinates_(s1), coordinates_(s2));
         if (r.valid && si_->isValid(s2))
         {
             ++valid_;
@@ -44,7 +61,7 @@ namespace cablenav::manifold
             double t = backoff;
             si_->getStateSpace()->interpolate(s1, s2, t, lastValid.first);
             if (t <= 0 || !si_->isValid(lastValid.first) ||
-                !checker_->checkMotion(coordinates_(s1), coordinates_(lastValid.first)).valid)
+                !check(coordinates_(s1), coordinates_(lastValid.first)).valid)
             {
                 si_->copyState(lastValid.first, s1);
                 t = 0;

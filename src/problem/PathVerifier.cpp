@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "cablenav/Errors.h"
@@ -13,8 +14,11 @@ namespace cablenav::problem
 {
     std::string PathVerification::describeViolation() const
     {
-        if (check.valid)
+        if (check.valid && collisionFree)
             return "";
+        if (!collisionFree && (check.valid || collisionSegment < firstViolationSegment ||
+                               (collisionSegment == firstViolationSegment && collision.at <= check.firstViolationAt)))
+            return "segment " + std::to_string(collisionSegment) + ": collision: " + collision.describe();
         auto g = [](double v) {
             char buf[32];
             std::snprintf(buf, sizeof buf, "%.6g", v);
@@ -55,6 +59,26 @@ namespace cablenav::problem
                 break;
         }
         v.feasible = v.check.valid;
+        if (const auto &collision = task.collision())
+        {
+            // every straight pose segment by conservative advancement (also past a margin violation: the
+            // verifier names the first problem of each kind)
+            v.collisionChecked = true;
+            v.minObstacleDistance = std::numeric_limits<double>::infinity();
+            for (std::size_t k = 0; k < std::max<std::size_t>(1, poses.size() - 1); ++k)
+            {
+                const auto c = collision->checkPoses(poses[k], poses[std::min(k + 1, poses.size() - 1)]);
+                v.minObstacleDistance = std::min(v.minObstacleDistance, c.minDistance);
+                v.collision = c;
+                if (!c.valid)
+                {
+                    v.collisionFree = false;
+                    v.collisionSegment = k;
+                    break;
+                }
+            }
+            v.feasible = v.feasible && v.collisionFree;
+        }
         v.length = task.cost().pathLength(poses);
         return v;
     }

@@ -47,8 +47,10 @@ namespace cablenav::problem
         auto si = setup_->getSpaceInformation();
         applySpaceParameters();
 
-        si->setStateValidityChecker(std::make_shared<manifold::NavigationValidityChecker>(
-            si, constraint_, task_.checker(), task_.positionBound(), spec_.space != SpaceKind::TangentBundle));
+        auto validity = std::make_shared<manifold::NavigationValidityChecker>(
+            si, constraint_, task_.checker(), task_.positionBound(), spec_.space != SpaceKind::TangentBundle);
+        validity->setCollisionChecker(problem_.collision);  // obstacles, cables, platform body (if any)
+        si->setStateValidityChecker(validity);
         if (spec_.space == SpaceKind::PointwiseNaive)
         {
             // the discretisation baseline as the paper criticises it: states checked every 1 % of the extent
@@ -56,7 +58,11 @@ namespace cablenav::problem
             si->setMotionValidator(std::make_shared<ob::DiscreteMotionValidator>(si));
         }
         else
-            si->setMotionValidator(std::make_shared<manifold::PoseSpaceMotionValidator>(si, task_.checker(), constrained()));
+        {
+            auto motions = std::make_shared<manifold::PoseSpaceMotionValidator>(si, task_.checker(), constrained());
+            motions->setCollisionChecker(problem_.collision);
+            si->setMotionValidator(motions);
+        }
 
         installQuery();
         setup_->setPlanner(allocatePlanner(spec_));

@@ -38,6 +38,13 @@ namespace cablenav::problem
                 const std::string why = c->liftFailure(q);
                 if (!why.empty())
                     throw InputError(problem.file + ": " + what + ": " + why);
+                if (problem.collision)
+                {
+                    const auto pc = problem.collision->checkPose(q);
+                    if (pc.collides)
+                        throw InputError(problem.file + ": " + what + ": expected a collision-free pose, but " +
+                                         pc.bodyA + " and " + pc.bodyB + " are in contact");
+                }
             }
         }
 

@@ -49,6 +49,7 @@ namespace cablenav::problem
       , clearance_(makeClearance(problem))
       , cost_(problem.cost, problem.model->orientation(), motion_.positionScale(), problem.sphere)
       , positionBound_(values.number("space.position_bound", defaultPositionBound(problem)))
+      , collision_(problem.collision)
     {
         clearance_.tension = values.number("problem.clearance.tension", clearance_.tension);
         clearance_.length = values.number("problem.clearance.length", clearance_.length);

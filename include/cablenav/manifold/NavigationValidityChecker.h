@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <ompl/base/StateValidityChecker.h>
 
+#include "cablenav/collision/CollisionChecker.h"
 #include "cablenav/manifold/NavigationConstraint.h"
 #include "cablenav/manifold/PoseMotionChecker.h"
 #include "cablenav/manifold/StateCoordinates.h"
@@ -27,7 +28,14 @@ namespace cablenav::manifold
 
         bool isValid(const ompl::base::State *s) const override;
 
+        /// \brief Geometry (obstacles, cables, platform body): a valid state is then also collision-free (FCL).
+        void setCollisionChecker(std::shared_ptr<const collision::CollisionChecker> collision)
+        {
+            collision_ = std::move(collision);
+        }
+
     private:
+        std::shared_ptr<const collision::CollisionChecker> collision_;
         std::shared_ptr<const NavigationConstraint> constraint_;
         std::shared_ptr<const PoseMotionChecker> checker_;
         StateCoordinates coordinates_;

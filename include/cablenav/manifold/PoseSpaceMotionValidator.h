@@ -4,6 +4,7 @@
 
 #include <ompl/base/MotionValidator.h>
 
+#include "cablenav/collision/CollisionChecker.h"
 #include "cablenav/manifold/PoseMotionChecker.h"
 #include "cablenav/manifold/StateCoordinates.h"
 
@@ -21,7 +22,18 @@ namespace cablenav::manifold
         bool checkMotion(const ompl::base::State *s1, const ompl::base::State *s2,
                          std::pair<ompl::base::State *, double> &lastValid) const override;
 
+        /// \brief Geometry: a valid motion is then also proven collision-free by conservative advancement
+        /// (CollisionChecker), its first contact counting as its first violation.
+        void setCollisionChecker(std::shared_ptr<const collision::CollisionChecker> collision)
+        {
+            collision_ = std::move(collision);
+        }
+
     private:
+        /// wrench-feasibility check, then (if that passed) the collision check of the same motion
+        SegmentCheck check(const Eigen::VectorXd &y1, const Eigen::VectorXd &y2) const;
+
+        std::shared_ptr<const collision::CollisionChecker> collision_;
         std::shared_ptr<const PoseMotionChecker> checker_;
         StateCoordinates coordinates_;
     };

@@ -58,6 +58,11 @@ namespace cablenav::problem
         {
             return positionBound_;
         }
+        /// \brief The problem's collision checker (obstacles, cables, platform body), or null without geometry.
+        const std::shared_ptr<const collision::CollisionChecker> &collision() const
+        {
+            return collision_;
+        }
         /// \brief The navigation constraint of the problem's formulation on this motion map and clearance.
         std::shared_ptr<manifold::NavigationConstraint> makeConstraint() const;
 
@@ -69,6 +74,7 @@ namespace cablenav::problem
         std::shared_ptr<manifold::PoseMotionChecker> checker_;
         model::PoseCost cost_;
         double positionBound_ = 0;
+        std::shared_ptr<const collision::CollisionChecker> collision_;
     };
 
     /// \brief Position scale default for a problem (length unit per ambient unit).
