@@ -54,5 +54,6 @@ def test_qualified_continuation_epsilon_reaches_the_planner(robot1_qs1):
 
 
 def test_ambiguous_bare_name_names_the_candidates(robot1_qs1):
-    with pytest.raises(cablenav.InputError, match=r"continuation\.epsilon .* or space\.epsilon"):
+    with pytest.raises(cablenav.InputError, match="ambiguous") as info:
         cablenav.plan(robot1_qs1, planner="atlas-astar", epsilon=0.01)
+    assert "continuation.epsilon" in str(info.value) and "space.epsilon" in str(info.value)
