@@ -31,7 +31,8 @@ add_library(cablenav_model
   src/model/Feasibility.cpp
   src/model/Evaluate.cpp
   src/model/SphereTask.cpp
-  src/model/PoseCost.cpp)
+  src/model/PoseCost.cpp
+  src/model/SegmentCertifier.cpp)
 target_include_directories(cablenav_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(cablenav_model PUBLIC Eigen3::Eigen)

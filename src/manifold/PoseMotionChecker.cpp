@@ -25,6 +25,8 @@ namespace cablenav::manifold
             firstViolationPose = next.firstViolationPose;
             firstViolationIndex = next.firstViolationIndex;
         }
+        certified = (samples == 0 || certified) && next.certified;
+        enclosures += next.enclosures;
         valid = valid && next.valid;
         samples += next.samples;
         violations += next.violations;
@@ -35,6 +37,7 @@ namespace cablenav::manifold
       : model_(std::move(model)), motion_(std::move(motion))
     {
         setResolution(resolution);
+        setRequiredMargins(Margins::Zero());
         const auto &lim = model_->limits();
         for (int i = 0; i < 6; ++i)
         {
@@ -56,7 +59,63 @@ namespace cablenav::manifold
         if (!required.allFinite() || (required.array() < 0).any())
             throw InputError("required margins: expected finite numbers >= 0");
         required_ = required;
+        model::CertifierLimits limits;
+        limits.maxDepth = magic::motionCertifyDepth;
+        limits.maxEvaluations = magic::motionCertifyEvaluations;
+        limits.stopAtUndecided = true;
+        certifier_ = std::make_shared<model::SegmentCertifier>(model_, required_, limits);
     }
+
+    namespace
+    {
+        using model::DualInterval;
+        using model::Interval;
+
+        /// the sphere task's motion λ(t) = λ0 + t·dλ mapped to poses (Eq. 17) over intervals
+        class SphereCurve : public model::PoseCurve
+        {
+        public:
+            SphereCurve(const MotionMap &m, const Eigen::VectorXd &y0, const Eigen::VectorXd &dy)
+              : m_(m), y0_(y0), dy_(dy), radius_(m.positionScale())
+            {
+                // the centre from the public map: λ = 0 is the point centre + r (1, 0, 0)
+                center_ = m.pose(Eigen::VectorXd::Zero(m.dimension())).head<3>() - Vec3(radius_, 0, 0);
+            }
+            void enclose(const Interval &t, std::array<Interval, 6> &q) const override
+            {
+                evaluate(t, q);
+            }
+            void enclose(const DualInterval &t, std::array<DualInterval, 6> &q) const override
+            {
+                evaluate(t, q);
+            }
+            Pose at(double t) const override
+            {
+                return m_.pose(y0_ + t * dy_);
+            }
+
+        private:
+            template <class S>
+            void evaluate(const S &t, std::array<S, 6> &q) const
+            {
+                using std::cos;
+                using std::sin;
+                const S a1 = t * dy_[0] + y0_[0], a2 = t * dy_[1] + y0_[1];
+                const S c2 = cos(a2);
+                q[0] = (radius_ * (c2 * cos(a1))) + center_[0];
+                q[1] = (radius_ * (c2 * sin(a1))) + center_[1];
+                q[2] = center_[2] - radius_ * sin(a2);
+                const Interval pi = boost::numeric::interval_lib::pi<Interval>();
+                q[3] = a1 - pi;
+                q[4] = pi * 0.5 - a2;
+                q[5] = m_.dimension() == 3 ? t * dy_[2] + y0_[2] : S(0.0);
+            }
+            const MotionMap &m_;
+            Eigen::VectorXd y0_, dy_;
+            double radius_;
+            Vec3 center_;
+        };
+    }  // namespace
 
     Pose PoseMotionChecker::poseDifference(const Pose &q0, const Pose &q1)
     {
@@ -69,7 +128,8 @@ namespace cablenav::manifold
     }
 
     template <class Segment>
-    SegmentCheck PoseMotionChecker::run(const Segment &segment, double length, bool scanAll) const
+    SegmentCheck PoseMotionChecker::run(const Segment &segment, double length, bool scanAll,
+                                        const model::PoseCurve &curve) const
     {
         SegmentCheck r;
         model::HexapodData d;
@@ -121,6 +181,21 @@ namespace cablenav::manifold
                 break;
             t = std::min(1.0, t + dt);
         }
+        if (r.valid && certify_)
+        {
+            const model::SegmentCertificate c = certifier_->certify(curve);
+            r.enclosures = c.evaluations;
+            r.certified = c.outcome == model::SegmentCertificate::Outcome::Certified;
+            if (!r.certified)
+            {
+                r.valid = false;
+                ++r.violations;
+                const bool refuted = c.outcome == model::SegmentCertificate::Outcome::Refuted;
+                r.firstViolationAt = refuted ? c.violationAt : c.certifiedUpTo;
+                r.firstViolationPose = curve.at(r.firstViolationAt);
+                r.firstViolationIndex = refuted ? c.violationIndex : -1;
+            }
+        }
         return r;
     }
 
@@ -137,7 +212,12 @@ namespace cablenav::manifold
             motion_.jacobian(y, D);
             dq = D * dy;
         };
-        return run(segment, dy.cwiseAbs().maxCoeff(), scanAll);
+        if (motion_.kind() == MotionMap::Kind::Sphere)
+            return run(segment, dy.cwiseAbs().maxCoeff(), scanAll, SphereCurve(motion_, y0.head(m), dy));
+        // slices and free motions: q(y) is affine, q(t) = q(y0) + t · (dq/dy) dy
+        motion_.jacobian(y0.head(m), D);
+        const Pose dq = D * dy;
+        return run(segment, dy.cwiseAbs().maxCoeff(), scanAll, model::PoseSegment(motion_.pose(y0.head(m)), dq));
     }
 
     SegmentCheck PoseMotionChecker::checkPoses(const Pose &q0, const Pose &q1, bool scanAll) const
@@ -147,6 +227,6 @@ namespace cablenav::manifold
             q = q0 + t * dq01;
             dq = dq01;
         };
-        return run(segment, poseStepLength(dq01), scanAll);
+        return run(segment, poseStepLength(dq01), scanAll, model::PoseSegment(q0, dq01));
     }
 }  // namespace cablenav::manifold

@@ -8,6 +8,7 @@
 
 #include "cablenav/manifold/MotionMap.h"
 #include "cablenav/model/Feasibility.h"
+#include "cablenav/model/SegmentCertifier.h"
 
 namespace cablenav::manifold
 {
@@ -20,6 +21,10 @@ namespace cablenav::manifold
         constexpr double motionMinStepFraction = 0.01;
         /// adaptive step: a margin decreasing at rate μ' may use at most this fraction of μ / |μ'|
         constexpr double motionSafetyFactor = 0.5;
+        /// most interval enclosures the certified part of one motion check may spend (then: undecided, invalid)
+        constexpr std::size_t motionCertifyEvaluations = 400;
+        /// deepest bisection of one motion (pieces of 2⁻ᵈ of the motion)
+        constexpr int motionCertifyDepth = 24;
     }  // namespace magic
 
     /// \brief Result of checking a motion with the closed-form margins.
@@ -37,6 +42,8 @@ namespace cablenav::manifold
         std::size_t samples = 0;      ///< closed-form evaluations
         std::size_t violations = 0;   ///< samples that were infeasible (the check stops at the first one unless
                                       ///< asked to scan the whole segment)
+        bool certified = false;       ///< the whole motion proven above the required margins (certify mode)
+        std::size_t enclosures = 0;   ///< interval enclosures spent on the proof
 
         /// \brief Combine with the check of the next segment of a path.
         void append(const SegmentCheck &next);
@@ -44,11 +51,16 @@ namespace cablenav::manifold
 
     /// \brief Checks motions as the robot executes them: the straight segment between two states in motion
     /// coordinates y (for a slice or a free motion: the pose segment with unwrapped angles; for the sphere
-    /// task: the λ segment), or between two poses (angles wrapped to the shorter way). Samples are placed
-    /// adaptively: the step is the smaller of the resolution and safetyFactor · μ / |μ'| over the decreasing
-    /// normalised margins μ (margin / range) and their analytic derivative μ' along the segment — a first-order
-    /// conservative advancement, never less than minStepFraction · resolution. Near a singularity the margins
-    /// fall steeply, so the steps shrink before the band instead of jumping it.
+    /// task: the λ segment), or between two poses (angles wrapped to the shorter way).
+    ///
+    /// Two stages. (1) A sampled pre-filter that rejects fast: samples placed adaptively, the step the smaller
+    /// of the resolution and safetyFactor · μ / |μ'| over the decreasing normalised margins — a first-order
+    /// rule, never less than minStepFraction · resolution; it can jump a thin band between two samples.
+    /// (2) In certify mode (the default), a motion the samples accept is accepted only if
+    /// model::SegmentCertifier proves every margin ≥ the required one for every point of the motion (interval
+    /// enclosures with outward rounding, bisection); refuted or undecided (limits reached) is invalid. So a
+    /// band cannot be jumped at any resolution: the resolution only sets how fast the pre-filter rejects.
+    /// The path verifier turns certify mode off: "verified at resolution ρ" is the sampled test alone.
     class PoseMotionChecker
     {
     public:
@@ -78,6 +90,16 @@ namespace cablenav::manifold
             return required_;
         }
 
+        /// \brief Certify every accepted motion (default true); false: the sampled test alone.
+        void setCertify(bool certify)
+        {
+            certify_ = certify;
+        }
+        bool certify() const
+        {
+            return certify_;
+        }
+
         /// \brief Check the straight segment y0 → y1 in motion coordinates (periodic ones the short way round). \p scanAll: do not stop at the first
         /// violation (counts every infeasible sample).
         SegmentCheck checkMotion(const Eigen::Ref<const Eigen::VectorXd> &y0, const Eigen::Ref<const Eigen::VectorXd> &y1,
@@ -94,12 +116,14 @@ namespace cablenav::manifold
 
     private:
         template <class Segment>
-        SegmentCheck run(const Segment &segment, double length, bool scanAll) const;
+        SegmentCheck run(const Segment &segment, double length, bool scanAll, const model::PoseCurve &curve) const;
 
         std::shared_ptr<const model::HexapodModel> model_;
         MotionMap motion_;
         double resolution_;
         Margins inverseRange_;
         Margins required_ = Margins::Zero();
+        bool certify_ = true;
+        std::shared_ptr<const model::SegmentCertifier> certifier_;
     };
 }  // namespace cablenav::manifold
