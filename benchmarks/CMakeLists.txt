@@ -4,3 +4,7 @@ install(TARGETS cablenav_benchmark RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 add_executable(bench_constraint bench_constraint.cpp)
 target_link_libraries(bench_constraint PRIVATE cablenav::problem)
+
+# certified checks: the Arb comparison links Arb here only (the certifier itself uses Boost.Interval)
+add_executable(bench_certify bench_certify.cpp)
+target_link_libraries(bench_certify PRIVATE cablenav::problem flint-arb flint)

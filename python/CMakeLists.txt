@@ -19,7 +19,8 @@ nanobind_add_module(_core
   NB_STATIC          # libnanobind linked in: one self-contained extension
   STABLE_ABI         # abi3 where the interpreter allows it (Python >= 3.12); ignored otherwise
   src/core.cpp
-  src/benchmark.cpp)
+  src/benchmark.cpp
+  src/certify.cpp)
 target_link_libraries(_core PRIVATE cablenav::problem)
 
 install(TARGETS _core LIBRARY DESTINATION cablenav COMPONENT python)

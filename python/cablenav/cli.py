@@ -357,6 +357,12 @@ def add_plan(sub) -> argparse.ArgumentParser:
         "--param", type=_param, action="append", default=[], metavar="NAME=VALUE", help="a space or planner parameter"
     )
     p.add_argument("--atlas-output", metavar="ATLAS.csv", help="write the atlas (continuation planners only)")
+    p.add_argument(
+        "--certify",
+        action="store_true",
+        help="also certify the path (a proof at threshold 0; keys certified, certified_min_margin, "
+        "certified_min_margin_name, undecided_segments, certify_time, null without --certify); exit 1 unless certified",
+    )
     p.add_argument("--verbose", "-v", action="store_true", help="OMPL's INFO messages (on stderr, as all of OMPL's)")
     p.set_defaults(run=run_plan)
     return p
@@ -395,6 +401,14 @@ def run_plan(args) -> int:
     if args.atlas_output is not None:
         planning.write_atlas_csv(args.atlas_output, planning.Atlas.from_context(problem, ctx))
     out = {"problem": problem.name, **res.as_dict()}
+    cert = dict.fromkeys(
+        ("certified", "certified_min_margin", "certified_min_margin_name", "undecided_segments", "certify_time")
+    )
+    if args.certify and res.solved and len(res.path):
+        cert.update(planning.certification(problem, np.ascontiguousarray(res.path), 0.0))
+    elif args.certify:
+        cert["certified"] = False
+    out.update(cert)
     out.update(
         path_file=path_file,
         path_poses=int(len(res.path)),
@@ -403,7 +417,7 @@ def run_plan(args) -> int:
         time_limit=args.time_limit,
     )
     print_json(out)
-    return 0 if (res.solved and res.verified) else EXIT_NOT_SOLVED
+    return 0 if (res.solved and res.verified and (not args.certify or out["certified"])) else EXIT_NOT_SOLVED
 
 
 # ------------------------------------------------------------------------------------------------- verify
@@ -420,7 +434,12 @@ def add_verify(sub) -> argparse.ArgumentParser:
         "min_margin_at (path parameter: segment index + t), min_margin_segment, min_margin_t, min_margin_pose, "
         "min_tension_margin, first_violation (a description, or null), first_violation_at, first_violation_pose, "
         "length (the problem's cost metric), motion_residual (largest distance of a pose from the motion "
-        "constraint), resolution. Exit 0 if feasible, 1 if not, 2 on bad input.",
+        "constraint), resolution; and the certification (unless --no-certify; null then): certified (every "
+        "segment proven: every margin >= --threshold at every pose, by interval enclosures), certified_min_margin "
+        "and certified_min_margin_name (a proven lower bound of the smallest margin), undecided_segments "
+        "(neither proven nor refuted at the bisection limits: never certified), refuted (a pose proven below the "
+        "threshold, or null), certify_time (s). Exit 0 if verified and certified (verified alone with "
+        "--no-certify), 1 if not, 2 on bad input.",
         epilog="PATH.csv: the header x,y,z,phi,theta,sigma (extra columns ignored), then one pose per line. "
         "Margins are raw: the problem's length unit for the length margins, N for the tension margins.",
     )
@@ -433,6 +452,10 @@ def add_verify(sub) -> argparse.ArgumentParser:
         metavar="R",
         help=f"largest step of the check, ambient units (default {_core.MOTION_RESOLUTION:g})",
     )
+    p.add_argument("--no-certify", action="store_true", help="the sampled check alone (no proof)")
+    p.add_argument(
+        "--threshold", type=float, default=0.0, metavar="C", help="certify every margin >= C (its unit; default 0)"
+    )
     p.set_defaults(run=run_verify)
     return p
 
@@ -442,10 +465,12 @@ def run_verify(args) -> int:
 
     problem = _core.load_problem(args.problem)
     poses = _core.read_path_csv(args.path)
-    v = planning.verify_path(problem, poses, args.resolution)
+    if not math.isfinite(args.threshold):
+        raise CliError(f"verify: --threshold: expected a finite number, got {args.threshold!r}")
+    v = planning.verify_path(problem, poses, args.resolution, certify=not args.no_certify, threshold=args.threshold)
     out = {"problem": problem.name, "path_file": args.path, "verified": v.feasible, **v.as_dict()}
     print_json(out)
-    return 0 if v.feasible else EXIT_NOT_SOLVED
+    return 0 if v.feasible and (args.no_certify or v.certified) else EXIT_NOT_SOLVED
 
 
 # --------------------------------------------------------------------------------------------------- plot

@@ -15,6 +15,7 @@ Bad input (unknown planner, space or parameter; an infeasible start; start == go
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from dataclasses import dataclass, field
@@ -178,6 +179,14 @@ class Verification:
     poses: int
     motion_residual: float
     resolution: float
+    # certification (certify=True): None when not asked for
+    certified: Optional[bool] = None
+    certified_min_margin: Optional[float] = None
+    certified_min_margin_name: Optional[str] = None
+    undecided_segments: Optional[int] = None
+    certify_time: Optional[float] = None
+    certify_threshold: Optional[float] = None
+    refuted: Optional[str] = None
 
     @property
     def verified(self) -> bool:
@@ -232,8 +241,37 @@ def _verification(problem: Problem, q: np.ndarray, v, resolution: float) -> Veri
     )
 
 
-def verify_path(problem: ProblemLike, path, resolution: Optional[float] = None) -> Verification:
-    """Verify a path of poses.
+def certification(problem: Problem, q: np.ndarray, threshold: float = 0.0) -> Dict[str, object]:
+    """Certify a pose array (see :func:`verify_path`); the certification fields of :class:`Verification`."""
+    c = _core.certify_path(problem, q, float(threshold))
+    refuted = None
+    if c.refuted:
+        refuted = (
+            f"segment {c.refuted_segment} (t = {c.violation_t:.6g}) at pose {_fmt_pose(c.violation_pose)}: "
+            f"{c.violation_name} < {c.violation_upper_bound:.6g} (proved)"
+        )
+    return dict(
+        certified=bool(c.certified),
+        certified_min_margin=float(c.certified_min_margin) if c.certified else None,
+        certified_min_margin_name=c.certified_min_margin_name if c.certified else None,
+        undecided_segments=int(c.undecided_segments),
+        certify_time=float(c.time),
+        certify_threshold=float(threshold),
+        refuted=refuted,
+    )
+
+
+def verify_path(
+    problem: ProblemLike, path, resolution: Optional[float] = None, certify: bool = False, threshold: float = 0.0
+) -> Verification:
+    """Verify a path of poses, and with ``certify=True`` certify it.
+
+    Verification is a sample test ("verified at resolution rho"). Certification is a proof: every margin >=
+    ``threshold`` (its unit; 0: wrench feasibility) for every pose of every straight segment, by interval
+    enclosures with outward rounding and bisection. ``certified`` is True only when every segment is proven;
+    ``refuted`` describes a pose proven below the threshold; ``undecided_segments`` counts segments left
+    undecided at the bisection limits (never certified). ``certified_min_margin`` is a proven lower bound of
+    the smallest margin (its name in ``certified_min_margin_name``).
 
     Every straight segment between consecutive poses (phi, sigma the short way round) is checked with the
     closed-form wrench-feasibility margins, with adaptive steps of at most ``resolution`` ambient units (rad, or
@@ -258,7 +296,12 @@ def verify_path(problem: ProblemLike, path, resolution: Optional[float] = None) 
     if not (math.isfinite(r) and r > 0):
         raise InputError(f"resolution: expected a positive number, got {resolution!r}")
     v = _core.verify_path(pb, q, r, True)
-    return _verification(pb, q, v, r)
+    out = _verification(pb, q, v, r)
+    if certify:
+        if not math.isfinite(float(threshold)):
+            raise InputError(f"threshold: expected a finite number, got {threshold!r}")
+        out = dataclasses.replace(out, **certification(pb, q, threshold))
+    return out
 
 
 # ----------------------------------------------------------------------------------------------- planning

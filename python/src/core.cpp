@@ -1142,6 +1142,7 @@ namespace cablenav::python
 namespace cablenav::python
 {
     void bind_benchmark(nb::module_ &m);  // benchmark.cpp
+    void bind_certify(nb::module_ &m);    // certify.cpp
 }
 
 NB_MODULE(_core, m)
@@ -1153,4 +1154,5 @@ NB_MODULE(_core, m)
     cablenav::python::bind_planning(m);
     cablenav::python::bind_problem(m);
     cablenav::python::bind_benchmark(m);
+    cablenav::python::bind_certify(m);
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "cablenav/Errors.h"
 #include "cablenav/model/Pose.h"
@@ -59,11 +61,7 @@ namespace cablenav::manifold
         if (!required.allFinite() || (required.array() < 0).any())
             throw InputError("required margins: expected finite numbers >= 0");
         required_ = required;
-        model::CertifierLimits limits;
-        limits.maxDepth = magic::motionCertifyDepth;
-        limits.maxEvaluations = magic::motionCertifyEvaluations;
-        limits.stopAtUndecided = true;
-        certifier_ = std::make_shared<model::SegmentCertifier>(model_, required_, limits);
+        certifier_ = std::make_shared<model::SegmentCertifier>(model_, required_);
     }
 
     namespace
@@ -127,6 +125,78 @@ namespace cablenav::manifold
         return std::max(dq.head<3>().cwiseAbs().maxCoeff() / motion_.positionScale(), dq.tail<3>().cwiseAbs().maxCoeff());
     }
 
+    void PoseMotionChecker::boundedSteps(const model::PoseCurve &curve, SegmentCheck &r) const
+    {
+        struct Piece
+        {
+            double t0, t1;
+            int depth;
+        };
+        std::vector<Piece> stack{{0.0, 1.0, 0}};
+        model::HexapodData d;
+        Margins dlo;
+        std::size_t samples = 0;
+        auto fail = [&](double t, int index) {
+            r.valid = false;
+            r.certified = false;
+            ++r.violations;
+            r.firstViolationAt = t;
+            r.firstViolationPose = curve.at(t);
+            r.firstViolationIndex = index;
+        };
+        while (!stack.empty())
+        {
+            const Piece p = stack.back();
+            stack.pop_back();
+            if (r.enclosures >= magic::motionCertifyEvaluations)
+                return fail(p.t0, -1);
+            ++r.enclosures;
+            if (!certifier_->derivativeLowerBounds(curve, p.t0, p.t1, dlo))
+            {
+                if (p.depth >= magic::motionCertifyDepth)
+                    return fail(p.t0, -1);
+                const double tm = 0.5 * p.t0 + 0.5 * p.t1;
+                stack.push_back({tm, p.t1, p.depth + 1});
+                stack.push_back({p.t0, tm, p.depth + 1});
+                continue;
+            }
+            const double minStep = magic::motionCertifyMinStepFraction * (p.t1 - p.t0);
+            double t = p.t0;
+            while (true)
+            {
+                if (++samples > magic::motionCertifySamples)
+                    return fail(t, -1);
+                model::computeFeasibility(*model_, curve.at(t), d);
+                if (d.singular)
+                    return fail(t, -1);
+                double step = std::numeric_limits<double>::infinity();
+                for (int k = 0; k < 24; ++k)
+                {
+                    const double excess = d.margins[k] - required_[k] -
+                                          magic::motionSampleSlack * (1 + std::abs(d.margins[k]));
+                    if (!(excess > 0))
+                        return fail(t, k);
+                    if (dlo[k] < 0)
+                        step = std::min(step, excess / -dlo[k]);
+                }
+                if (t + step >= p.t1)
+                    break;
+                if (step < minStep)
+                {
+                    // the bound of this piece is too loose for the margin left: narrower pieces from t on
+                    if (p.depth >= magic::motionCertifyDepth)
+                        return fail(t, -1);
+                    const double tm = 0.5 * t + 0.5 * p.t1;
+                    stack.push_back({tm, p.t1, p.depth + 1});
+                    stack.push_back({t, tm, p.depth + 1});
+                    break;
+                }
+                t += step;
+            }
+        }
+        r.certified = true;
+    }
+
     template <class Segment>
     SegmentCheck PoseMotionChecker::run(const Segment &segment, double length, bool scanAll,
                                         const model::PoseCurve &curve) const
@@ -182,20 +252,7 @@ namespace cablenav::manifold
             t = std::min(1.0, t + dt);
         }
         if (r.valid && certify_)
-        {
-            const model::SegmentCertificate c = certifier_->certify(curve);
-            r.enclosures = c.evaluations;
-            r.certified = c.outcome == model::SegmentCertificate::Outcome::Certified;
-            if (!r.certified)
-            {
-                r.valid = false;
-                ++r.violations;
-                const bool refuted = c.outcome == model::SegmentCertificate::Outcome::Refuted;
-                r.firstViolationAt = refuted ? c.violationAt : c.certifiedUpTo;
-                r.firstViolationPose = curve.at(r.firstViolationAt);
-                r.firstViolationIndex = refuted ? c.violationIndex : -1;
-            }
-        }
+            boundedSteps(curve, r);
         return r;
     }
 

@@ -97,6 +97,18 @@ namespace cablenav::model
         return midUpper(r);
     }
 
+    bool SegmentCertifier::derivativeLowerBounds(const PoseCurve &curve, double t0, double t1, Margins &dlower) const
+    {
+        std::array<DualInterval, 6> q;
+        curve.enclose(DualInterval(Interval(t0, t1), Interval(1.0)), q);
+        std::array<DualInterval, 24> mu;
+        if (!encloseMargins(enclosureModel_, q, mu))
+            return false;
+        for (int k = 0; k < 24; ++k)
+            dlower[k] = mu[k].d.lower();
+        return dlower.allFinite();
+    }
+
     bool SegmentCertifier::pointEnclosure(const PoseCurve &curve, double t, std::array<Interval, 24> &mu) const
     {
         std::array<Interval, 6> q;

@@ -8,6 +8,7 @@
 #include "cablenav/manifold/PoseMotionChecker.h"
 #include "cablenav/model/Feasibility.h"
 #include "cablenav/model/SegmentCertifier.h"
+#include "cablenav/problem/Planning.h"
 #include "cablenav/problem/PlanningContext.h"
 
 using namespace cablenav;
@@ -353,5 +354,30 @@ TEST(PoseMotionChecker, BandJumpFromWellInside)
         const auto s = checker.checkPoses(A, B);
         if (s.valid)
             std::cout << "[ note ] sampled test alone accepts the band crossing at resolution " << res << "\n";
+    }
+}
+
+TEST(PoseMotionChecker, PlannersAtCoarseResolutionReturnNoRefutablePath)
+{
+    // robot1_nopath has no path (det J has opposite signs at start and goal). With motion_resolution = 0.5 the
+    // sampled test alone let rrtconnect:pointwise answer "Exact solution"; with the bounded-step stage no
+    // planner may return a path the certifier refutes. Seeded; bounded by time (RRT) or charts (A*).
+    const auto pb = test::loadPaperProblem("robot1_nopath");
+    const std::vector<std::pair<std::string, problem::ParamMap>> runs = {
+        {"rrtconnect:pointwise", {{"motion_resolution", "0.5"}}},
+        {"rrtconnect:atlas", {{"motion_resolution", "0.5"}}},
+        {"atlas-astar", {{"motion_resolution", "0.5"}, {"max_charts", "300"}}}};
+    for (const auto &[spec, params] : runs)
+    {
+        problem::seedRandom(3);
+        problem::PlanningContext ctx(pb, spec, params);
+        ASSERT_TRUE(ctx.checker()->certify());
+        const problem::PlanResult r = problem::solve(ctx, spec == "atlas-astar" ? 60.0 : 1.5);
+        EXPECT_FALSE(r.solved) << spec << ": " << r.status;
+        if (r.solved)
+        {
+            const model::PathCertificate c = model::certifyPath(pb.model, r.path);
+            EXPECT_FALSE(c.refuted) << spec << " returned a path refuted at segment " << c.refutedSegment;
+        }
     }
 }

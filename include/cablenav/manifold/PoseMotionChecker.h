@@ -21,10 +21,16 @@ namespace cablenav::manifold
         constexpr double motionMinStepFraction = 0.01;
         /// adaptive step: a margin decreasing at rate μ' may use at most this fraction of μ / |μ'|
         constexpr double motionSafetyFactor = 0.5;
-        /// most interval enclosures the certified part of one motion check may spend (then: undecided, invalid)
-        constexpr std::size_t motionCertifyEvaluations = 400;
+        /// most derivative enclosures the bounded-step stage of one motion check may spend (then: invalid)
+        constexpr std::size_t motionCertifyEvaluations = 64;
+        /// most samples of the bounded-step stage of one motion check (then: invalid)
+        constexpr std::size_t motionCertifySamples = 4000;
         /// deepest bisection of one motion (pieces of 2⁻ᵈ of the motion)
-        constexpr int motionCertifyDepth = 24;
+        constexpr int motionCertifyDepth = 20;
+        /// a step shorter than this fraction of its piece asks for a narrower piece (a tighter derivative bound)
+        constexpr double motionCertifyMinStepFraction = 1.0 / 256;
+        /// relative slack on the double samples of the bounded-step stage (far above their rounding error)
+        constexpr double motionSampleSlack = 1e-9;
     }  // namespace magic
 
     /// \brief Result of checking a motion with the closed-form margins.
@@ -42,8 +48,8 @@ namespace cablenav::manifold
         std::size_t samples = 0;      ///< closed-form evaluations
         std::size_t violations = 0;   ///< samples that were infeasible (the check stops at the first one unless
                                       ///< asked to scan the whole segment)
-        bool certified = false;       ///< the whole motion proven above the required margins (certify mode)
-        std::size_t enclosures = 0;   ///< interval enclosures spent on the proof
+        bool certified = false;       ///< bounded-step stage passed: every point above the required margins
+        std::size_t enclosures = 0;   ///< derivative enclosures spent by the bounded-step stage
 
         /// \brief Combine with the check of the next segment of a path.
         void append(const SegmentCheck &next);
@@ -55,12 +61,17 @@ namespace cablenav::manifold
     ///
     /// Two stages. (1) A sampled pre-filter that rejects fast: samples placed adaptively, the step the smaller
     /// of the resolution and safetyFactor · μ / |μ'| over the decreasing normalised margins — a first-order
-    /// rule, never less than minStepFraction · resolution; it can jump a thin band between two samples.
-    /// (2) In certify mode (the default), a motion the samples accept is accepted only if
-    /// model::SegmentCertifier proves every margin ≥ the required one for every point of the motion (interval
-    /// enclosures with outward rounding, bisection); refuted or undecided (limits reached) is invalid. So a
-    /// band cannot be jumped at any resolution: the resolution only sets how fast the pre-filter rejects.
-    /// The path verifier turns certify mode off: "verified at resolution ρ" is the sampled test alone.
+    /// rule, never less than minStepFraction · resolution; alone, it can jump a thin band between two samples.
+    /// (2) In bounded-step mode (the default), a motion the samples accept is walked again with steps that
+    /// hold: on a piece T of the motion, forward-mode differentiation on intervals (model::SegmentCertifier)
+    /// encloses dμ_k/dt over all of T; from a sample t with margins μ_k(t) above the required c_k, no margin
+    /// can reach c_k before t + min_k (μ_k(t) − c_k) / max(0, −min dμ_k/dt(T)). Steps too short for their
+    /// piece bisect it (tighter bounds); a failed interval solve (J possibly singular in T) bisects too; the
+    /// limits reached mean invalid. So no band can be jumped at any resolution: the resolution only sets how
+    /// fast the pre-filter rejects. The samples are double evaluations of the closed form, required above
+    /// c_k by a relative slack of motionSampleSlack (their rounding error is orders of magnitude smaller); the
+    /// proof without that caveat is model::certifyPath.
+    /// The path verifier turns the bounded-step stage off: "verified at resolution ρ" is the sampled test alone.
     class PoseMotionChecker
     {
     public:
@@ -90,7 +101,8 @@ namespace cablenav::manifold
             return required_;
         }
 
-        /// \brief Certify every accepted motion (default true); false: the sampled test alone.
+        /// \brief Run the bounded-step stage on every motion the samples accept (default true); false: the
+        /// sampled test alone.
         void setCertify(bool certify)
         {
             certify_ = certify;
@@ -115,6 +127,9 @@ namespace cablenav::manifold
         double poseStepLength(const Pose &dq) const;
 
     private:
+        /// the bounded-step stage on a motion the samples accepted
+        void boundedSteps(const model::PoseCurve &curve, SegmentCheck &r) const;
+
         template <class Segment>
         SegmentCheck run(const Segment &segment, double length, bool scanAll, const model::PoseCurve &curve) const;
 

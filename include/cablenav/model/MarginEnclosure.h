@@ -4,6 +4,7 @@
 
 #include <Eigen/LU>
 
+#include "cablenav/model/Dual.h"
 #include "cablenav/model/HexapodModel.h"
 #include "cablenav/model/Types.h"
 
@@ -77,6 +78,37 @@ namespace cablenav::model
                     X[6 * i + j] -= f * X[6 * k + j];
             }
         }
+        return true;
+    }
+
+    /// \brief The same with the derivative: the values by the solve above, the derivative as
+    /// d(A⁻¹)/dt = −A⁻¹ (dA/dt) A⁻¹ with interval matrix products — much tighter than differentiating through
+    /// the elimination, whose dependency effects compound over the six pivots.
+    template <class S>
+    bool encloseInverse(const std::array<Dual<S>, 36> &A, std::array<Dual<S>, 36> &X)
+    {
+        std::array<S, 36> Av, Xv;
+        for (int k = 0; k < 36; ++k)
+            Av[k] = A[k].v;
+        if (!encloseInverse(Av, Xv))
+            return false;
+        std::array<S, 36> AdX;  // (dA/dt) X
+        for (int i = 0; i < 6; ++i)
+            for (int j = 0; j < 6; ++j)
+            {
+                S s = A[6 * i].d * Xv[j];
+                for (int k = 1; k < 6; ++k)
+                    s += A[6 * i + k].d * Xv[6 * k + j];
+                AdX[6 * i + j] = s;
+            }
+        for (int i = 0; i < 6; ++i)
+            for (int j = 0; j < 6; ++j)
+            {
+                S s = Xv[6 * i] * AdX[j];
+                for (int k = 1; k < 6; ++k)
+                    s += Xv[6 * i + k] * AdX[6 * k + j];
+                X[6 * i + j] = Dual<S>(Xv[6 * i + j], -s);
+            }
         return true;
     }
 

@@ -128,6 +128,9 @@ namespace cablenav::model
         /// the interval solve fails there). Exposed for the tests.
         /// Returns the smallest upper end of the enclosures at the midpoint (an upper bound of the minimum).
         double lowerBounds(const PoseCurve &curve, double t0, double t1, Margins &lower) const;
+        /// \brief Lower ends of the enclosures of dμ_k/dt over [t0, t1] (forward-mode differentiation on
+        /// intervals); false if the interval solve with J fails there.
+        bool derivativeLowerBounds(const PoseCurve &curve, double t0, double t1, Margins &dlower) const;
         /// \brief Margin enclosures at the single parameter t; false if the solve failed.
         bool pointEnclosure(const PoseCurve &curve, double t, std::array<Interval, 24> &mu) const;
 
