@@ -212,27 +212,29 @@ int main(int argc, char **argv)
     }
 
     // --- C: every shipped problem's continuation path
-    std::printf("C. continuation paths (atlas-astar, seed 1, certified motion checks), certified at threshold 0:\n");
+    std::printf("C. continuation paths (seed 1, bounded-step motion checks, 60 s limit), certified at threshold 0:\n");
     std::vector<std::string> names = {"robot1_qs_qg", "robot1_qs1_qg", "robot1_qs2_qg", "robot1_nopath",
                                       "robot2_q1_q2", "robot2_q2_q3",  "robot2_q2_q3_sigma_free", "robot2_q2_q3_free"};
     if (quick)
         names.clear();
     for (const std::string &n : names)
-    {
-        const problem::Problem pb = problem::loadProblem(dir + n + ".cfg");
-        const Planned p = plan(pb, "atlas-astar", true, 120);
-        if (!p.result.solved)
+        for (const std::string planner : {"atlas-astar", "atlas-gbf"})
         {
-            std::printf("   %-26s %s in %.2f s (%zu charts): no path to certify\n", n.c_str(), p.result.status.c_str(),
-                        p.time, p.result.charts);
-            continue;
+            const problem::Problem pb = problem::loadProblem(dir + n + ".cfg");
+            const Planned p = plan(pb, planner, true, 60);
+            if (!p.result.solved)
+            {
+                std::printf("   %-26s %-11s %s in %.2f s (%zu charts): no path to certify\n", n.c_str(), planner.c_str(),
+                            p.result.status.c_str(), p.time, p.result.charts);
+                continue;
+            }
+            const model::PathCertificate c = model::certifyPath(pb.model, p.result.path, 0.0);
+            std::printf("   %-26s %-11s planned in %.2f s (%zu charts); %zu poses: %s, min margin >= %.6g (%s), "
+                        "%zu undecided, certify %.3f s\n",
+                        n.c_str(), planner.c_str(), p.time, p.result.charts, p.result.path.size(),
+                        c.certified ? "certified" : (c.refuted ? "REFUTED" : "undecided"), c.certifiedMinMargin,
+                        model::marginName(c.certifiedMinMarginIndex), c.undecidedSegments, c.time);
+            std::fflush(stdout);
         }
-        const model::PathCertificate c = model::certifyPath(pb.model, p.result.path, 0.0);
-        std::printf("   %-26s planned in %.2f s (%zu charts); %zu poses: %s, min margin >= %.6g (%s), %zu undecided, "
-                    "certify %.3f s\n",
-                    n.c_str(), p.time, p.result.charts, p.result.path.size(),
-                    c.certified ? "certified" : (c.refuted ? "REFUTED" : "undecided"), c.certifiedMinMargin,
-                    model::marginName(c.certifiedMinMarginIndex), c.undecidedSegments, c.time);
-    }
     return 0;
 }

@@ -66,6 +66,7 @@ namespace cablenav::problem
     {
         manifold::PoseMotionChecker c = *checker_;
         c.setRequiredMargins(Margins::Zero());
+        c.setCertify(false);  // "verified at resolution ρ" is the sampled test; certification is separate
         return c;
     }
 
