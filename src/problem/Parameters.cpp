@@ -57,6 +57,8 @@ namespace cablenav::problem
                   "position coordinates stay within ± this (length unit)"}},
                 {{"space", "motion_resolution", T::Number, num(manifold::magic::motionResolution), "(0, inf)",
                   "largest step of the pose-space motion check (ambient units)"}},
+                {{"space", "motion_bounded_steps", T::Boolean, "true", "true, false",
+                  "walk every accepted motion with steps a derivative enclosure proves (false: samples alone)"}},
                 {{"space", "delta", T::Number, num(ompl::magic::CONSTRAINED_STATE_SPACE_DELTA), "(0, inf)",
                   "OMPL: step of the discrete geodesic on the manifold"},
                  Scope::Constrained},

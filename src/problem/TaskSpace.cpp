@@ -60,6 +60,7 @@ namespace cablenav::problem
         required.head<12>().setConstant(clearance_.length * (1 - 1e-6));
         required.tail<12>().setConstant(clearance_.tension * (1 - 1e-6));
         checker_->setRequiredMargins(required);
+        checker_->setCertify(values.boolean("space.motion_bounded_steps", true));
     }
 
     manifold::PoseMotionChecker TaskSpace::verificationChecker() const
