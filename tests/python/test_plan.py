@@ -73,7 +73,9 @@ def test_gbf_needs_fewer_charts_than_astar(robot1):
 
 
 def test_no_path_query_is_proved_infeasible():
-    r = cablenav.plan(ROBOT1_NOPATH, "atlas-astar", time_limit=60, seed=1)
+    # with the sampled motion check (seconds); the same proof with the bounded-step check (the default, ~10x
+    # slower on this corridor) is tests/cpp/test_continuation.cpp, PaperNoPath.AStarProvesNoPath...
+    r = cablenav.plan(ROBOT1_NOPATH, "atlas-astar", time_limit=60, seed=1, motion_bounded_steps="false")
     assert r.status == "Infeasible"
     assert "no path at resolution" in r.message and "all closed" in r.message
     assert not r.solved and not r.verified
