@@ -334,7 +334,8 @@ def add_plan(sub) -> argparse.ArgumentParser:
         "min_margin, min_margin_name, min_tension_margin, violations, samples, first_violation, path_file, "
         "path_poses, atlas_file, seed, time_limit, certified, certified_min_margin, certified_min_margin_name, "
         "undecided_segments, certify_time (null without --certify) (NaN / infinite numbers as null). Exit 0 when "
-        "solved and verified (and certified with --certify), 1 otherwise, 2 on bad input.",
+        "solved and verified, 1 when not solved or not verified, 2 on bad input; with --certify exit 0 also needs "
+        "the path certified.",
         epilog="PATH.csv (--output): the header x,y,z,phi,theta,sigma, then one pose per line at full precision, "
         "angles wrapped to [-pi, pi); consecutive poses are at most 0.01 ambient units apart (the path the "
         "verifier checked). Written only when a path was found (verified or not). " + ATLAS_FORMAT + " "
