@@ -7,3 +7,6 @@ target_link_libraries(bench_constraint PRIVATE cablenav::problem)
 
 add_executable(bench_collision bench_collision.cpp)
 target_link_libraries(bench_collision PRIVATE cablenav::problem)
+# certified checks: the Arb comparison links Arb here only (the certifier itself uses Boost.Interval)
+add_executable(bench_certify bench_certify.cpp)
+target_link_libraries(bench_certify PRIVATE cablenav::problem flint-arb flint)

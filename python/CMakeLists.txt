@@ -28,6 +28,7 @@ nanobind_add_module(_core
   src/benchmark.cpp
   src/corridor.cpp
   src/collision.cpp
+  src/certify.cpp
   ${PROJECT_SOURCE_DIR}/benchmarks/ConstraintTiming.cpp)
 target_include_directories(_core PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
 target_link_libraries(_core PRIVATE cablenav::problem)

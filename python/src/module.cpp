@@ -14,7 +14,8 @@
     X(problem)   /* problem.cpp: problem files, verification, PlanningContext, solve */                                \
     X(benchmark) /* benchmark.cpp: run_benchmark, version */                                                    \
     X(corridor)  /* corridor.cpp: det_j_certificate, widest_corridor */                                         \
-    X(collision) /* collision.cpp: geometry of a problem, collision queries for the 3-D view */
+    X(collision) /* collision.cpp: geometry of a problem, collision queries for the 3-D view */                 \
+    X(certify)   /* certify.cpp: certify_path */
 
 namespace cablenav::python
 {

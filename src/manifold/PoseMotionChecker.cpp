@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "cablenav/Errors.h"
 #include "cablenav/model/Pose.h"
@@ -25,6 +27,8 @@ namespace cablenav::manifold
             firstViolationPose = next.firstViolationPose;
             firstViolationIndex = next.firstViolationIndex;
         }
+        certified = (samples == 0 || certified) && next.certified;
+        enclosures += next.enclosures;
         valid = valid && next.valid;
         samples += next.samples;
         violations += next.violations;
@@ -35,6 +39,7 @@ namespace cablenav::manifold
       : model_(std::move(model)), motion_(std::move(motion))
     {
         setResolution(resolution);
+        setRequiredMargins(Margins::Zero());
         const auto &lim = model_->limits();
         for (int i = 0; i < 6; ++i)
         {
@@ -56,7 +61,59 @@ namespace cablenav::manifold
         if (!required.allFinite() || (required.array() < 0).any())
             throw InputError("required margins: expected finite numbers >= 0");
         required_ = required;
+        certifier_ = std::make_shared<model::SegmentCertifier>(model_, required_);
     }
+
+    namespace
+    {
+        using model::DualInterval;
+        using model::Interval;
+
+        /// the sphere task's motion λ(t) = λ0 + t·dλ mapped to poses (Eq. 17) over intervals
+        class SphereCurve : public model::PoseCurve
+        {
+        public:
+            SphereCurve(const MotionMap &m, const Eigen::VectorXd &y0, const Eigen::VectorXd &dy)
+              : m_(m), y0_(y0), dy_(dy), radius_(m.positionScale())
+            {
+                // the centre from the public map: λ = 0 is the point centre + r (1, 0, 0)
+                center_ = m.pose(Eigen::VectorXd::Zero(m.dimension())).head<3>() - Vec3(radius_, 0, 0);
+            }
+            void enclose(const Interval &t, std::array<Interval, 6> &q) const override
+            {
+                evaluate(t, q);
+            }
+            void enclose(const DualInterval &t, std::array<DualInterval, 6> &q) const override
+            {
+                evaluate(t, q);
+            }
+            Pose at(double t) const override
+            {
+                return m_.pose(y0_ + t * dy_);
+            }
+
+        private:
+            template <class S>
+            void evaluate(const S &t, std::array<S, 6> &q) const
+            {
+                using std::cos;
+                using std::sin;
+                const S a1 = t * dy_[0] + y0_[0], a2 = t * dy_[1] + y0_[1];
+                const S c2 = cos(a2);
+                q[0] = (radius_ * (c2 * cos(a1))) + center_[0];
+                q[1] = (radius_ * (c2 * sin(a1))) + center_[1];
+                q[2] = center_[2] - radius_ * sin(a2);
+                const Interval pi = boost::numeric::interval_lib::pi<Interval>();
+                q[3] = a1 - pi;
+                q[4] = pi * 0.5 - a2;
+                q[5] = m_.dimension() == 3 ? t * dy_[2] + y0_[2] : S(0.0);
+            }
+            const MotionMap &m_;
+            Eigen::VectorXd y0_, dy_;
+            double radius_;
+            Vec3 center_;
+        };
+    }  // namespace
 
     Pose PoseMotionChecker::poseDifference(const Pose &q0, const Pose &q1)
     {
@@ -68,8 +125,81 @@ namespace cablenav::manifold
         return std::max(dq.head<3>().cwiseAbs().maxCoeff() / motion_.positionScale(), dq.tail<3>().cwiseAbs().maxCoeff());
     }
 
+    void PoseMotionChecker::boundedSteps(const model::PoseCurve &curve, SegmentCheck &r) const
+    {
+        struct Piece
+        {
+            double t0, t1;
+            int depth;
+        };
+        std::vector<Piece> stack{{0.0, 1.0, 0}};
+        model::HexapodData d;
+        Margins dlo;
+        std::size_t samples = 0;
+        auto fail = [&](double t, int index) {
+            r.valid = false;
+            r.certified = false;
+            ++r.violations;
+            r.firstViolationAt = t;
+            r.firstViolationPose = curve.at(t);
+            r.firstViolationIndex = index;
+        };
+        while (!stack.empty())
+        {
+            const Piece p = stack.back();
+            stack.pop_back();
+            if (r.enclosures >= magic::motionCertifyEvaluations)
+                return fail(p.t0, -1);
+            ++r.enclosures;
+            if (!certifier_->derivativeLowerBounds(curve, p.t0, p.t1, dlo))
+            {
+                if (p.depth >= magic::motionCertifyDepth)
+                    return fail(p.t0, -1);
+                const double tm = 0.5 * p.t0 + 0.5 * p.t1;
+                stack.push_back({tm, p.t1, p.depth + 1});
+                stack.push_back({p.t0, tm, p.depth + 1});
+                continue;
+            }
+            const double minStep = magic::motionCertifyMinStepFraction * (p.t1 - p.t0);
+            double t = p.t0;
+            while (true)
+            {
+                if (++samples > magic::motionCertifySamples)
+                    return fail(t, -1);
+                model::computeFeasibility(*model_, curve.at(t), d);
+                if (d.singular)
+                    return fail(t, -1);
+                double step = std::numeric_limits<double>::infinity();
+                for (int k = 0; k < 24; ++k)
+                {
+                    const double excess = d.margins[k] - required_[k] -
+                                          magic::motionSampleSlack * (1 + std::abs(d.margins[k]));
+                    if (!(excess > 0))
+                        return fail(t, k);
+                    if (dlo[k] < 0)
+                        step = std::min(step, excess / -dlo[k]);
+                }
+                if (t + step >= p.t1)
+                    break;
+                if (step < minStep)
+                {
+                    // the bound of this piece is too loose for the margin left: narrower pieces from t on
+                    if (p.depth >= magic::motionCertifyDepth)
+                        return fail(t, -1);
+                    const double tm = 0.5 * t + 0.5 * p.t1;
+                    stack.push_back({tm, p.t1, p.depth + 1});
+                    stack.push_back({t, tm, p.depth + 1});
+                    break;
+                }
+                t += step;
+            }
+        }
+        r.certified = true;
+    }
+
     template <class Segment>
-    SegmentCheck PoseMotionChecker::run(const Segment &segment, double length, bool scanAll) const
+    SegmentCheck PoseMotionChecker::run(const Segment &segment, double length, bool scanAll,
+                                        const model::PoseCurve &curve) const
     {
         SegmentCheck r;
         model::HexapodData d;
@@ -121,6 +251,8 @@ namespace cablenav::manifold
                 break;
             t = std::min(1.0, t + dt);
         }
+        if (r.valid && certify_)
+            boundedSteps(curve, r);
         return r;
     }
 
@@ -137,7 +269,12 @@ namespace cablenav::manifold
             motion_.jacobian(y, D);
             dq = D * dy;
         };
-        return run(segment, dy.cwiseAbs().maxCoeff(), scanAll);
+        if (motion_.kind() == MotionMap::Kind::Sphere)
+            return run(segment, dy.cwiseAbs().maxCoeff(), scanAll, SphereCurve(motion_, y0.head(m), dy));
+        // slices and free motions: q(y) is affine, q(t) = q(y0) + t · (dq/dy) dy
+        motion_.jacobian(y0.head(m), D);
+        const Pose dq = D * dy;
+        return run(segment, dy.cwiseAbs().maxCoeff(), scanAll, model::PoseSegment(motion_.pose(y0.head(m)), dq));
     }
 
     SegmentCheck PoseMotionChecker::checkPoses(const Pose &q0, const Pose &q1, bool scanAll) const
@@ -147,6 +284,6 @@ namespace cablenav::manifold
             q = q0 + t * dq01;
             dq = dq01;
         };
-        return run(segment, poseStepLength(dq01), scanAll);
+        return run(segment, poseStepLength(dq01), scanAll, model::PoseSegment(q0, dq01));
     }
 }  // namespace cablenav::manifold

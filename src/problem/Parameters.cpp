@@ -60,6 +60,8 @@ namespace cablenav::problem
                 {{"space", "precheck", T::Boolean, "true", "true, false",
                   "det J sign certificate before the search: Infeasible at once when start and goal have proven "
                   "opposite signs of det J (cablenav bench: off unless asked)"}},
+                {{"space", "motion_bounded_steps", T::Boolean, "true", "true, false",
+                  "walk every accepted motion with steps a derivative enclosure proves (false: samples alone)"}},
                 {{"space", "delta", T::Number, num(ompl::magic::CONSTRAINED_STATE_SPACE_DELTA), "(0, inf)",
                   "OMPL: step of the discrete geodesic on the manifold"},
                  Scope::Constrained},

@@ -8,6 +8,7 @@
 
 #include "cablenav/manifold/MotionMap.h"
 #include "cablenav/model/Feasibility.h"
+#include "cablenav/model/SegmentCertifier.h"
 
 namespace cablenav::manifold
 {
@@ -20,6 +21,16 @@ namespace cablenav::manifold
         constexpr double motionMinStepFraction = 0.01;
         /// adaptive step: a margin decreasing at rate μ' may use at most this fraction of μ / |μ'|
         constexpr double motionSafetyFactor = 0.5;
+        /// most derivative enclosures the bounded-step stage of one motion check may spend (then: invalid)
+        constexpr std::size_t motionCertifyEvaluations = 64;
+        /// most samples of the bounded-step stage of one motion check (then: invalid)
+        constexpr std::size_t motionCertifySamples = 4000;
+        /// deepest bisection of one motion (pieces of 2⁻ᵈ of the motion)
+        constexpr int motionCertifyDepth = 20;
+        /// a step shorter than this fraction of its piece asks for a narrower piece (a tighter derivative bound)
+        constexpr double motionCertifyMinStepFraction = 1.0 / 256;
+        /// relative slack on the double samples of the bounded-step stage (far above their rounding error)
+        constexpr double motionSampleSlack = 1e-9;
     }  // namespace magic
 
     /// \brief Result of checking a motion with the closed-form margins.
@@ -37,6 +48,8 @@ namespace cablenav::manifold
         std::size_t samples = 0;      ///< closed-form evaluations
         std::size_t violations = 0;   ///< samples that were infeasible (the check stops at the first one unless
                                       ///< asked to scan the whole segment)
+        bool certified = false;       ///< bounded-step stage passed: every point above the required margins
+        std::size_t enclosures = 0;   ///< derivative enclosures spent by the bounded-step stage
 
         /// \brief Combine with the check of the next segment of a path.
         void append(const SegmentCheck &next);
@@ -44,11 +57,21 @@ namespace cablenav::manifold
 
     /// \brief Checks motions as the robot executes them: the straight segment between two states in motion
     /// coordinates y (for a slice or a free motion: the pose segment with unwrapped angles; for the sphere
-    /// task: the λ segment), or between two poses (angles wrapped to the shorter way). Samples are placed
-    /// adaptively: the step is the smaller of the resolution and safetyFactor · μ / |μ'| over the decreasing
-    /// normalised margins μ (margin / range) and their analytic derivative μ' along the segment — a first-order
-    /// conservative advancement, never less than minStepFraction · resolution. Near a singularity the margins
-    /// fall steeply, so the steps shrink before the band instead of jumping it.
+    /// task: the λ segment), or between two poses (angles wrapped to the shorter way).
+    ///
+    /// Two stages. (1) A sampled pre-filter that rejects fast: samples placed adaptively, the step the smaller
+    /// of the resolution and safetyFactor · μ / |μ'| over the decreasing normalised margins — a first-order
+    /// rule, never less than minStepFraction · resolution; alone, it can jump a thin band between two samples.
+    /// (2) In bounded-step mode (the default), a motion the samples accept is walked again with steps that
+    /// hold: on a piece T of the motion, forward-mode differentiation on intervals (model::SegmentCertifier)
+    /// encloses dμ_k/dt over all of T; from a sample t with margins μ_k(t) above the required c_k, no margin
+    /// can reach c_k before t + min_k (μ_k(t) − c_k) / max(0, −min dμ_k/dt(T)). Steps too short for their
+    /// piece bisect it (tighter bounds); a failed interval solve (J possibly singular in T) bisects too; the
+    /// limits reached mean invalid. So no band can be jumped at any resolution: the resolution only sets how
+    /// fast the pre-filter rejects. The samples are double evaluations of the closed form, required above
+    /// c_k by a relative slack of motionSampleSlack (their rounding error is orders of magnitude smaller); the
+    /// proof without that caveat is model::certifyPath.
+    /// The path verifier turns the bounded-step stage off: "verified at resolution ρ" is the sampled test alone.
     class PoseMotionChecker
     {
     public:
@@ -78,6 +101,17 @@ namespace cablenav::manifold
             return required_;
         }
 
+        /// \brief Run the bounded-step stage on every motion the samples accept (default true); false: the
+        /// sampled test alone.
+        void setCertify(bool certify)
+        {
+            certify_ = certify;
+        }
+        bool certify() const
+        {
+            return certify_;
+        }
+
         /// \brief Check the straight segment y0 → y1 in motion coordinates (periodic ones the short way round). \p scanAll: do not stop at the first
         /// violation (counts every infeasible sample).
         SegmentCheck checkMotion(const Eigen::Ref<const Eigen::VectorXd> &y0, const Eigen::Ref<const Eigen::VectorXd> &y1,
@@ -93,13 +127,18 @@ namespace cablenav::manifold
         double poseStepLength(const Pose &dq) const;
 
     private:
+        /// the bounded-step stage on a motion the samples accepted
+        void boundedSteps(const model::PoseCurve &curve, SegmentCheck &r) const;
+
         template <class Segment>
-        SegmentCheck run(const Segment &segment, double length, bool scanAll) const;
+        SegmentCheck run(const Segment &segment, double length, bool scanAll, const model::PoseCurve &curve) const;
 
         std::shared_ptr<const model::HexapodModel> model_;
         MotionMap motion_;
         double resolution_;
         Margins inverseRange_;
         Margins required_ = Margins::Zero();
+        bool certify_ = true;
+        std::shared_ptr<const model::SegmentCertifier> certifier_;
     };
 }  // namespace cablenav::manifold

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cablenav/collision/CollisionChecker.h"
+#include "cablenav/manifold/MotionMap.h"
 #include "cablenav/model/HexapodModel.h"
 #include "cablenav/model/PoseCost.h"
 #include "cablenav/model/SphereTask.h"
@@ -17,12 +18,9 @@
 namespace cablenav::problem
 {
     /// \brief Which subset of the pose space a motion is restricted to.
-    enum class MotionType
-    {
-        Free,    ///< all six pose coordinates move
-        Slice,   ///< the coordinates in Problem::fixed are held at the start's values
-        Sphere   ///< the sphere task of Eq. 17, lambda = (alpha1, alpha2)
-    };
+    /// Free: all six pose coordinates move; Slice: the coordinates in Problem::fixed are held at the start's
+    /// values; Sphere: the sphere task of Eq. 17, λ = (α1, α2). The motion map's own kind: one enum for both.
+    using MotionType = manifold::MotionMap::Kind;
 
     /// \brief Path cost metric (model::PoseCost).
     using CostType = model::CostType;
