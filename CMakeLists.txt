@@ -68,7 +68,10 @@ add_library(cablenav_problem
   src/problem/PlanningContext.cpp
   src/problem/PathVerifier.cpp
   src/problem/Planning.cpp
-  src/problem/Benchmark.cpp)
+  src/problem/Benchmark.cpp
+  src/problem/BenchmarkLog.cpp
+  src/problem/ParameterCheck.cpp
+  src/problem/TextCheck.cpp)
 target_compile_definitions(cablenav_problem PRIVATE CABLENAV_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cablenav_problem PUBLIC cablenav_planning PRIVATE Boost::program_options)
 add_library(cablenav::problem ALIAS cablenav_problem)

@@ -38,6 +38,7 @@
 #include "cablenav/model/HexapodModel.h"
 #include "cablenav/model/Pose.h"
 #include "cablenav/planning/ContinuationPlanner.h"
+#include "cablenav/problem/TextCheck.h"
 #include "cablenav/model/Evaluate.h"
 #include "cablenav/problem/PathVerifier.h"
 #include "cablenav/problem/Planning.h"
@@ -175,6 +176,7 @@ namespace cablenav::python
         // InputError, before nanobind's defaults (std::invalid_argument -> ValueError, ...).
         nb::exception<InputError> inputError(m, "InputError", PyExc_ValueError);
         inputError.doc() = "Bad input (a model, a file, a key or a value of the wrong form); a ValueError.";
+        static PyObject *inputErrorType = inputError.ptr();
         nb::exception<ProblemFileError> fileError(m, "ProblemFileError", inputError);
         fileError.doc() = "An error in a problem file; the message starts with \"FILE: KEY: \". Raised errors carry "
                           "the attributes .file and .key (empty when the error is about the whole file).";
@@ -189,7 +191,7 @@ namespace cablenav::python
                     const nb::handle type(static_cast<PyObject *>(payload));
                     try
                     {
-                        nb::object exc = type(e.what());
+                        nb::object exc = type(problem::printableText(e.what()));
                         exc.attr("file") = e.file();
                         exc.attr("key") = e.key();
                         PyErr_SetObject(type.ptr(), exc.ptr());
@@ -198,6 +200,10 @@ namespace cablenav::python
                     {
                         pe.restore();
                     }
+                }
+                catch (const InputError &e)  // valid one-line UTF-8 whatever bytes a file quoted
+                {
+                    PyErr_SetString(inputErrorType, problem::printableText(e.what()).c_str());
                 }
             },
             fileError.ptr());
@@ -210,7 +216,8 @@ namespace cablenav::python
                 }
                 catch (const ompl::Exception &e)
                 {
-                    PyErr_SetString(static_cast<PyObject *>(payload), (std::string("OMPL: ") + e.what()).c_str());
+                    PyErr_SetString(static_cast<PyObject *>(payload),
+                                    problem::printableText(std::string("OMPL: ") + e.what()).c_str());
                 }
             },
             inputError.ptr());

@@ -55,10 +55,10 @@ namespace cablenav::problem
                   "length unit per ambient unit of position"}},
                 {{"space", "position_bound", T::Number, "the largest cable length limit", "(0, inf)",
                   "position coordinates stay within ± this (length unit)"}},
-                {{"space", "motion_resolution", T::Number, num(manifold::magic::motionResolution), "(0, inf)",
-                  "largest step of the pose-space motion check (ambient units)"}},
-                {{"space", "delta", T::Number, num(ompl::magic::CONSTRAINED_STATE_SPACE_DELTA), "(0, inf)",
-                  "OMPL: step of the discrete geodesic on the manifold"},
+                {{"space", "motion_resolution", T::Number, num(manifold::magic::motionResolution), "[1e-06, inf)",
+                  "largest step of the pose-space motion check (ambient units; >= 1e-6 keeps a check bounded)"}},
+                {{"space", "delta", T::Number, num(ompl::magic::CONSTRAINED_STATE_SPACE_DELTA), "[1e-06, inf)",
+                  "OMPL: step of the discrete geodesic on the manifold (>= 1e-6 keeps a geodesic bounded)"},
                  Scope::Constrained},
                 {{"space", "lambda", T::Number, num(ompl::magic::CONSTRAINED_STATE_SPACE_LAMBDA), "(1, inf)",
                   "OMPL: largest ratio of geodesic length to ambient distance"},
@@ -213,7 +213,7 @@ namespace cablenav::problem
         errno = 0;
         char *end = nullptr;
         const double v = std::strtod(value.c_str(), &end);
-        if (value.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+        if (value.empty() || end != value.c_str() + value.size() || errno == ERANGE || !std::isfinite(v))
             throw InputError(key + ": expected a number, got \"" + value + "\"");
         return v;
     }

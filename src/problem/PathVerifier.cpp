@@ -7,6 +7,7 @@
 
 #include "cablenav/Errors.h"
 #include "cablenav/model/Pose.h"
+#include "cablenav/problem/TextCheck.h"
 
 namespace cablenav::problem
 {
@@ -32,6 +33,19 @@ namespace cablenav::problem
             return v;
         for (const Pose &q : poses)
             v.motionResidual = std::max(v.motionResidual, task.motion().residual(q));
+        // the work is bounded: a segment needing more than maxSamplesPerSegment steps (poses 1e10 apart, ...) is bad
+        // input, not a path to scan for hours
+        constexpr double maxSamplesPerSegment = 1e7;
+        for (std::size_t k = 0; k < poses.size(); ++k)
+        {
+            const double len =
+                k == 0 ? 0 : checker.poseStepLength(manifold::PoseMotionChecker::poseDifference(poses[k - 1], poses[k]));
+            if (!poses[k].allFinite() || !(len <= maxSamplesPerSegment * checker.resolution()))
+                throw InputError("path: pose " + std::to_string(k) + ": expected finite poses, consecutive ones at most " +
+                                 std::to_string(maxSamplesPerSegment * checker.resolution()) +
+                                 " ambient units apart (the verifier's steps are at most the resolution), got " +
+                                 std::to_string(len));
+        }
         if (poses.size() == 1)
             v.check = checker.checkPoses(poses[0], poses[0], scanAll);
         for (std::size_t k = 1; k < poses.size(); ++k)
@@ -87,6 +101,9 @@ namespace cablenav::problem
                 line.pop_back();
             if (line.find_first_not_of(" \t") == std::string::npos)
                 continue;
+            if (!isValidUtf8(line))
+                throw InputError(file + ": line " + std::to_string(lineNo) +
+                                 ": not UTF-8 text (expected a CSV with header x,y,z,phi,theta,sigma)");
             std::vector<std::string> cells;
             std::stringstream ss(line);
             std::string cell;
@@ -119,7 +136,7 @@ namespace cablenav::problem
                 const std::string &c = cells[column[j]];
                 char *end = nullptr;
                 q[j] = std::strtod(c.c_str(), &end);
-                if (c.empty() || *end != '\0' || !std::isfinite(q[j]))
+                if (c.empty() || end != c.c_str() + c.size() || !std::isfinite(q[j]))
                     throw InputError(file + ": line " + std::to_string(lineNo) + ": column " +
                                      model::poseCoordinateNames()[j] + ": expected a finite number, got \"" + c + "\"");
             }

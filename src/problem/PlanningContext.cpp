@@ -1,4 +1,5 @@
 #include "cablenav/problem/PlanningContext.h"
+#include "cablenav/problem/ParameterCheck.h"
 
 #include <ompl/base/ConstrainedSpaceInformation.h>
 #include <ompl/base/DiscreteMotionValidator.h>
@@ -152,9 +153,10 @@ namespace cablenav::problem
         for (const auto &[name, value] : values.ownedBy(spec.parameterOwner()))
         {
             bool ok = false;
+            const std::string checked = checkPlannerParameter(*planner, spec.text, name, value);
             try
             {
-                ok = planner->params().setParam(name, value);
+                ok = planner->params().setParam(name, checked);
             }
             catch (const std::exception &e)
             {
@@ -163,6 +165,7 @@ namespace cablenav::problem
             }
             if (!ok)
                 throw InputError("parameter \"" + name + "\" of " + spec.text + ": cannot set it to \"" + value + "\"");
+            checkPlannerParameterReadBack(*planner, spec.text, name, checked);
         }
     }
 

@@ -12,6 +12,7 @@
 
 #include "cablenav/Errors.h"
 #include "cablenav/model/Pose.h"
+#include "cablenav/problem/TextCheck.h"
 
 namespace po = boost::program_options;
 
@@ -84,7 +85,7 @@ namespace cablenav::problem
             errno = 0;
             char *end = nullptr;
             const double v = std::strtod(tok.c_str(), &end);
-            if (end == tok.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+            if (end == tok.c_str() || end != tok.c_str() + tok.size() || errno == ERANGE || !std::isfinite(v))
                 throw ProblemFileError(file, key, "expected " + expected() + ", got \"" + text + "\" (\"" + tok +
                                                       "\" is not a finite number)");
             values.push_back(v);
@@ -115,6 +116,10 @@ namespace cablenav::problem
             while (std::getline(in, line))
             {
                 ++lineNo;
+                if (!isValidUtf8(line))
+                    throw ProblemFileError(file, "", "line " + std::to_string(lineNo) +
+                                                         ": not UTF-8 text (expected an INI file: [section] and "
+                                                         "\"key = value\" lines)");
                 const auto c = line.find_first_of(";#");
                 if (c != std::string::npos)
                     line = line.substr(0, c);
