@@ -1,6 +1,8 @@
-// cablenav_benchmark CONFIG.cfg [CONFIG.cfg ...] [--output DIR]
+// cablenav_benchmark CONFIG.cfg [CONFIG.cfg ...] [--output DIR] [--time-limit S] [--run-count N] [--resume]
 // Runs the planners of each configuration's [planner] section on its problem with ompl::tools::Benchmark (one
 // benchmark, and one OMPL log, per space) and prints one line per run. Bad input: one line on stderr, exit 2.
+// Each log is rewritten after every run; --resume runs only what the logs lack; Ctrl-C saves and exits 130.
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -15,23 +17,44 @@ int main(int argc, char **argv)
 {
     std::vector<std::string> configs;
     std::string output;
+    bool resume = false;
+    double timeLimit = 0, runCount = 0;
     for (int i = 1; i < argc; ++i)
     {
         const std::string a = argv[i];
         if (a == "--output" && i + 1 < argc)
             output = argv[++i];
+        else if (a == "--resume")
+            resume = true;
+        else if ((a == "--time-limit" || a == "--run-count") && i + 1 < argc)
+        {
+            const std::string v = argv[++i];
+            char *end = nullptr;
+            const double x = std::strtod(v.c_str(), &end);
+            const bool count = a == "--run-count";
+            if (v.empty() || *end != '\0' || !(x > 0) || x > 1e6 || (count && x != static_cast<long>(x)))
+            {
+                std::cerr << "cablenav_benchmark: error: " << a << ": expected a positive "
+                          << (count ? "integer" : "number of seconds") << " (at most 1e6), got \"" << v << "\"\n";
+                return 2;
+            }
+            (count ? runCount : timeLimit) = x;
+        }
         else if (a == "-h" || a == "--help")
         {
-            std::cout << "usage: cablenav_benchmark CONFIG.cfg [CONFIG.cfg ...] [--output DIR]\n"
+            std::cout << "usage: cablenav_benchmark CONFIG.cfg [CONFIG.cfg ...] [--output DIR] [--time-limit S]\n"
+                         "                          [--run-count N] [--resume]\n"
                          "  CONFIG: a problem file (or a file with benchmark.problem = PATH) with a [benchmark]\n"
                          "  section (time_limit s, mem_limit MB, run_count, output) and a [planner] section listing\n"
                          "  planners (atlas-astar =, rrtconnect:atlas =, ...) and their parameters\n"
-                         "  (rrtconnect:atlas.range = 0.5). Writes one OMPL log per space.\n";
+                         "  (rrtconnect:atlas.range = 0.5). Writes one OMPL log per space, rewritten after every\n"
+                         "  run. --resume: keep the runs the logs hold, run only the missing ones. Ctrl-C: the\n"
+                         "  current run finishes, the logs are saved, exit 130.\n";
             return 0;
         }
         else if (!a.empty() && a[0] == '-')
         {
-            std::cerr << "cablenav_benchmark: error: unknown option " << a << " (expected --output DIR)\n";
+            std::cerr << "cablenav_benchmark: error: unknown option " << a << " (expected --output DIR, --time-limit S, --run-count N or --resume)\n";
             return 2;
         }
         else
@@ -52,13 +75,21 @@ int main(int argc, char **argv)
             auto req = cablenav::problem::benchmarkRequest(pb);
             if (!output.empty())
                 req.output = output;
+            if (timeLimit > 0)
+                req.timeLimit = timeLimit;
+            if (runCount > 0)
+                req.runCount = static_cast<unsigned int>(runCount);
             jobs.emplace_back(std::move(pb), std::move(req));
         }
         for (const auto &[pb, req] : jobs)
-            for (const auto &log : cablenav::problem::runBenchmark(pb, req, [](const std::string &line) {
-                     std::cout << line << std::endl;
-                 }))
+            for (const auto &log : cablenav::problem::runBenchmark(
+                     pb, req, [](const std::string &line) { std::cout << line << std::endl; }, resume))
                 std::cout << "wrote " << log << std::endl;
+    }
+    catch (const cablenav::problem::BenchmarkInterrupted &e)
+    {
+        std::cerr << "cablenav_benchmark: " << e.what() << "\n";
+        return 130;
     }
     catch (const cablenav::InputError &e)
     {

@@ -542,6 +542,12 @@ def add_bench(sub) -> argparse.ArgumentParser:
     p.add_argument("--db", metavar="DB", default=None, help="Planner Arena database to write (default: none)")
     p.add_argument("--report", metavar="DIR", default=None, help="write the report of DB into DIR (needs --db)")
     p.add_argument("--paper", action="store_true", help="the report sets the paper's Table 1 beside ours")
+    p.add_argument(
+        "--resume",
+        action="store_true",
+        help="keep the runs the existing logs hold (each log is rewritten after every run) and run only the missing "
+        "ones; Ctrl-C saves the finished runs and exits 130",
+    )
     p.set_defaults(run=run_bench)
     return p
 
@@ -555,13 +561,18 @@ def run_bench(args) -> int:
     for config in args.configs:
         if not os.path.isfile(config):
             raise CliError(f"{config}: cannot open the benchmark configuration")
-        logs += _core.run_benchmark(
-            config,
-            output=args.output or "",
-            time_limit=args.time_limit,
-            run_count=args.run_count,
-            progress=lambda line: print(line, flush=True),
-        )
+        try:
+            logs += _core.run_benchmark(
+                config,
+                output=args.output or "",
+                time_limit=args.time_limit,
+                run_count=args.run_count,
+                progress=lambda line: print(line, flush=True),
+                resume=args.resume,
+            )
+        except KeyboardInterrupt as e:  # the C++ runner saved every finished run
+            sys.stderr.write(f"{PROG}: bench: {config}: {_one_line(str(e) or 'interrupted')}\n")
+            return 130
     for log in logs:
         print(f"log: {log}")
     if args.db:

@@ -1,10 +1,13 @@
 #include "cablenav/problem/Benchmark.h"
 
+#include <atomic>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include <ompl/base/goals/GoalStates.h>
@@ -14,6 +17,7 @@
 #include <ompl/util/Console.h>
 
 #include "cablenav/Errors.h"
+#include "cablenav/problem/BenchmarkLog.h"
 #include "cablenav/problem/Planning.h"
 #include "cablenav/problem/PlanningContext.h"
 
@@ -44,33 +48,23 @@ namespace cablenav::problem
                 throw ProblemFileError(file, key, "expected a positive number, got \"" + it->second + "\"");
             return v;
         }
-
-        /// the OMPL log's version line: Debian's OMPL writes an empty version
-        void fixVersionLine(const std::string &file)
-        {
-            std::ifstream in(file);
-            std::stringstream text;
-            text << in.rdbuf();
-            in.close();
-            std::string s = text.str();
-            const auto nl = s.find('\n');
-            if (nl == std::string::npos || s.rfind("OMPL version", 0) != 0)
-                return;
-            s = std::string("OMPL version 1.5.2+cablenav.") + CABLENAV_VERSION + s.substr(nl);
-            std::ofstream out(file);
-            out << s;
-        }
     }  // namespace
 
     BenchmarkRequest benchmarkRequest(const Problem &c)
     {
         BenchmarkRequest r;
+        const std::string &file = c.configFile.empty() ? c.file : c.configFile;
         r.timeLimit = number(c, "benchmark.time_limit", r.timeLimit, true);
+        if (r.timeLimit > 1e6)  // OMPL turns it into a clock duration: keep it representable
+            throw ProblemFileError(file, "benchmark.time_limit", "expected at most 1e6 s, got \"" +
+                                                                     c.sections.at("benchmark.time_limit") + "\"");
         r.memLimit = number(c, "benchmark.mem_limit", r.memLimit, true);
+        if (r.memLimit > 1e9)
+            throw ProblemFileError(file, "benchmark.mem_limit", "expected at most 1e9 MB, got \"" +
+                                                                    c.sections.at("benchmark.mem_limit") + "\"");
         const double runs = number(c, "benchmark.run_count", r.runCount, true);
-        if (runs != std::floor(runs))
-            throw ProblemFileError(c.configFile.empty() ? c.file : c.configFile, "benchmark.run_count",
-                                   "expected a positive integer");
+        if (runs != std::floor(runs) || runs > 1e6)
+            throw ProblemFileError(file, "benchmark.run_count", "expected a positive integer (at most 1e6)");
         r.runCount = static_cast<unsigned int>(runs);
         auto out = c.sections.find("benchmark.output");
         if (out != c.sections.end())
@@ -97,16 +91,16 @@ namespace cablenav::problem
             {
                 PlanningContext::parseSpec(rest, name, kind);
             }
-            catch (const InputError &)
+            catch (const InputError &e)
             {
                 if (rest.find('.') != std::string::npos)
                     continue;  // a parameter of a listed planner
-                throw;
+                throw ProblemFileError(file, k, e.what());
             }
             if (rest.find('.') != std::string::npos)
                 continue;
             if (!v.empty())
-                throw ProblemFileError(c.configFile.empty() ? c.file : c.configFile, k, "a planner is listed with an empty value (\"" + rest +
+                throw ProblemFileError(file, k, "a planner is listed with an empty value (\"" + rest +
                                                       " =\"); parameters are \"" + rest + ".NAME = VALUE\"");
             r.planners.push_back(rest);
         }
@@ -116,8 +110,91 @@ namespace cablenav::problem
         return r;
     }
 
+    BenchmarkInterrupted::BenchmarkInterrupted(std::vector<std::string> logs, std::size_t runs)
+      : logs_(std::move(logs)), runs_(runs)
+    {
+        what_ = "interrupted: " + std::to_string(runs_) + " finished runs saved";
+        for (std::size_t k = 0; k < logs_.size(); ++k)
+            what_ += (k == 0 ? " in " : ", ") + logs_[k];
+        what_ += "; run again with --resume to finish";
+    }
+
+    namespace
+    {
+        std::atomic<bool> interruptRequested{false};
+
+        extern "C" void onInterrupt(int)
+        {
+            interruptRequested = true;  // SA_RESETHAND: a second Ctrl-C ends the process at once
+        }
+
+        /// SIGINT sets interruptRequested while a benchmark runs; the previous handler comes back afterwards
+        class InterruptGuard
+        {
+        public:
+            InterruptGuard()
+            {
+                interruptRequested = false;
+                struct sigaction sa = {};
+                sa.sa_handler = onInterrupt;
+                sigemptyset(&sa.sa_mask);
+                sa.sa_flags = SA_RESETHAND;
+                installed_ = sigaction(SIGINT, &sa, &old_) == 0;
+            }
+            ~InterruptGuard()
+            {
+                if (installed_)
+                    sigaction(SIGINT, &old_, nullptr);
+            }
+            InterruptGuard(const InterruptGuard &) = delete;
+            InterruptGuard &operator=(const InterruptGuard &) = delete;
+
+        private:
+            struct sigaction old_ = {};
+            bool installed_ = false;
+        };
+
+        /// thrown from the pre-run event to leave ompl::tools::Benchmark::benchmark (which catches runtime_error)
+        struct StopBenchmark
+        {
+        };
+    }  // namespace
+
+    void checkBenchmark(const Problem &config, const BenchmarkRequest &request)
+    {
+        const std::string &file = config.configFile.empty() ? config.file : config.configFile;
+        std::vector<std::pair<SpaceKind, std::unique_ptr<PlanningContext>>> contexts;
+        for (const auto &spec : request.planners)
+        {
+            try
+            {
+                std::string name;
+                SpaceKind kind;
+                PlanningContext::parseSpec(spec, name, kind);
+                auto it =
+                    std::find_if(contexts.begin(), contexts.end(), [&](const auto &c) { return c.first == kind; });
+                if (it == contexts.end())
+                    contexts.emplace_back(kind, std::make_unique<PlanningContext>(config, spec));
+                else
+                    it->second->makePlanner(spec);
+            }
+            catch (const ProblemFileError &)
+            {
+                throw;
+            }
+            catch (const InputError &e)
+            {
+                // a planner or parameter error names the configuration and the planner's key
+                const std::string what = e.what();
+                if (what.rfind(config.file + ": ", 0) == 0)
+                    throw;  // about the problem file (start, goal, ...): it names that file
+                throw ProblemFileError(file, "planner." + spec, what);
+            }
+        }
+    }
+
     std::vector<std::string> runBenchmark(const Problem &config, const BenchmarkRequest &request,
-                                          const std::function<void(const std::string &)> &progress)
+                                          const std::function<void(const std::string &)> &progress, bool resume)
     {
         // group the planners by space, in order of first appearance
         std::vector<std::pair<SpaceKind, std::vector<std::string>>> groups;
@@ -132,90 +209,165 @@ namespace cablenav::problem
             else
                 it->second.push_back(spec);
         }
+        // every planner and parameter is checked before the first run
+        checkBenchmark(config, request);
         const std::string outDir = request.output.empty() ? "." : request.output;
         std::filesystem::create_directories(outDir);
+        const std::string versionLine = std::string("OMPL version 1.5.2+cablenav.") + CABLENAV_VERSION;
 
+        // what the logs already hold (--resume), and so what is left to run
+        std::vector<BenchmarkLog> done(groups.size());
+        std::size_t totalRuns = 0, alreadyDone = 0;
+        for (std::size_t g = 0; g < groups.size(); ++g)
+        {
+            const std::string file = outDir + "/" + config.name + "_" + toString(groups[g].first) + ".log";
+            if (resume && std::filesystem::exists(file))
+                done[g] = BenchmarkLog::read(file);
+            for (const auto &spec : groups[g].second)
+            {
+                const std::size_t d = std::min<std::size_t>(request.runCount, done[g].runCount("geometric_" + spec));
+                alreadyDone += d;
+                totalRuns += request.runCount - d;
+            }
+        }
+        if (resume && progress)
+            progress(config.name + ": " + std::to_string(alreadyDone) + " runs already in the logs, " +
+                     std::to_string(totalRuns) + " to run");
+
+        InterruptGuard guard;
         std::vector<std::string> logs;
         std::size_t runIndex = 0;
-        const std::size_t totalRuns = request.planners.size() * request.runCount;
-        for (const auto &[kind, specs] : groups)
+        for (std::size_t g = 0; g < groups.size(); ++g)
         {
-            PlanningContext ctx(config, specs.front());
+            const SpaceKind kind = groups[g].first;
+            const auto &specs = groups[g].second;
             const std::string space = toString(kind);
-            ompl::tools::Benchmark bench(*ctx.setup(), config.name + " [" + space + "]");
+            const std::string file = outDir + "/" + config.name + "_" + space + ".log";
+            BenchmarkLog &log = done[g];
+            // planners by the number of runs they still need (one ompl::tools::Benchmark each)
+            std::vector<std::pair<unsigned int, std::vector<std::string>>> batches;
             for (const auto &spec : specs)
-                bench.addPlanner(spec == specs.front() ? ctx.setup()->getPlanner() : ctx.makePlanner(spec));
-            bench.addExperimentParameter("problem", "STRING", config.name);
-            bench.addExperimentParameter("space", "STRING", space);
-            bench.addExperimentParameter("cablenav_version", "STRING", version());
-
-            bench.setPreRunEvent([&](const ob::PlannerPtr &planner) {
-                // every run starts from an empty atlas (its anchors, start and goal, stay)
-                if (kind == SpaceKind::Atlas || kind == SpaceKind::TangentBundle)
-                {
-                    ctx.setup()->getStateSpace()->as<ob::AtlasStateSpace>()->clear();
-                    // the query's states cache the charts they were found in: those charts are gone
-                    const auto pdef = ctx.setup()->getProblemDefinition();
-                    for (unsigned int k = 0; k < pdef->getStartStateCount(); ++k)
-                        pdef->getStartState(k)->as<ob::AtlasStateSpace::StateType>()->setChart(nullptr);
-                    if (auto goals = std::dynamic_pointer_cast<ob::GoalStates>(pdef->getGoal()))
-                        for (std::size_t k = 0; k < goals->getStateCount(); ++k)
-                            goals->getState(k)->as<ob::AtlasStateSpace::StateType>()->setChart(nullptr);
-                }
-                planner->clear();
-            });
-            bench.setPostRunEvent([&](const ob::PlannerPtr &planner, ompl::tools::Benchmark::RunProperties &run) {
-                ++runIndex;
-                const auto pdef = planner->getProblemDefinition();
-                const bool exact = pdef->hasExactSolution();
-                std::string status = "Timeout";
-                if (auto it = run.find("status ENUM"); it != run.end())
-                    status = ob::PlannerStatus(static_cast<ob::PlannerStatus::StatusType>(std::stoi(it->second))).asString();
-                const auto *cp = dynamic_cast<const planning::ContinuationPlanner *>(planner.get());
-                if (cp != nullptr && cp->provedInfeasible())
-                    status = "Infeasible";
-                std::size_t charts = cp != nullptr ? cp->chartCount() : ctx.charts();
-                bool verified = false;
-                std::ostringstream line;
-                if (exact)
-                {
-                    const auto *path = pdef->getSolutionPath()->as<og::PathGeometric>();
-                    std::vector<Eigen::VectorXd> ys;
-                    for (std::size_t k = 0; k < path->getStateCount(); ++k)
-                        ys.push_back(ctx.motionCoordinates(path->getState(k)));
-                    const auto poses = densify(ctx.motion(), ys);
-                    const auto v = verifyPath(ctx.taskSpace(), poses, true);
-                    verified = v.feasible;
-                    run["min margin REAL"] = std::to_string(v.check.minMargin);
-                    run["violations INTEGER"] = std::to_string(v.check.violations);
-                    run["pose path length REAL"] = std::to_string(v.length);
-                }
-                run["verified BOOLEAN"] = verified ? "1" : "0";
-                run["charts INTEGER"] = std::to_string(charts);
-                run["planner status STRING"] = status;
-                if (progress)
-                {
-                    line << "[" << runIndex << "/" << totalRuns << "] " << config.name << " " << planner->getName()
-                         << ": " << status << (exact ? (verified ? ", verified" : ", REJECTED by the verifier") : "")
-                         << ", " << run["time REAL"] << " s, " << charts << " charts";
-                    progress(line.str());
-                }
-            });
-
-            ompl::tools::Benchmark::Request req(request.timeLimit, request.memLimit, request.runCount, 0.05,
-                                                /*displayProgress=*/false, /*saveConsoleOutput=*/false,
-                                                /*simplify=*/false);
-            // OMPL's constrained-space sanity check (run when the benchmark records the setup) compares the analytic
-            // Jacobian with its own finite differences at a 1e-8 tolerance its approximation cannot meet, and
-            // logs an error; cablenav's Jacobians are checked against finite differences in its tests
-            const auto level = ompl::msg::getLogLevel();
-            ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-            bench.benchmark(req);
-            ompl::msg::setLogLevel(level);
-            std::string file = outDir + "/" + config.name + "_" + space + ".log";
-            bench.saveResultsToFile(file.c_str());
-            fixVersionLine(file);
+            {
+                const auto d = std::min<std::size_t>(request.runCount, log.runCount("geometric_" + spec));
+                const auto left = static_cast<unsigned int>(request.runCount - d);
+                if (left == 0)
+                    continue;
+                auto it = std::find_if(batches.begin(), batches.end(), [&](const auto &b) { return b.first == left; });
+                if (it == batches.end())
+                    batches.push_back({left, {spec}});
+                else
+                    it->second.push_back(spec);
+            }
             logs.push_back(file);
+            if (batches.empty())
+                continue;
+
+            PlanningContext ctx(config, specs.front());
+            for (const auto &[left, batch] : batches)
+            {
+                ompl::tools::Benchmark bench(*ctx.setup(), config.name + " [" + space + "]");
+                for (const auto &spec : batch)
+                    bench.addPlanner(spec == specs.front() ? ctx.setup()->getPlanner() : ctx.makePlanner(spec));
+                bench.addExperimentParameter("problem", "STRING", config.name);
+                bench.addExperimentParameter("space", "STRING", space);
+                bench.addExperimentParameter("cablenav_version", "STRING", version());
+
+                // the log on disk: the runs it held before, and every run of this benchmark finished so far
+                auto saveLog = [&, file]() {
+                    std::ostringstream text;
+                    bench.saveResultsToStream(text);
+                    std::istringstream in(text.str());
+                    BenchmarkLog now = BenchmarkLog::parse(in, file);
+                    now.setVersionLine(versionLine);
+                    BenchmarkLog merged = log;
+                    merged.merge(now);
+                    merged.setVersionLine(versionLine);
+                    merged.setRunsPerPlanner(request.runCount);
+                    merged.save(file);
+                    return merged;
+                };
+
+                bench.setPreRunEvent([&](const ob::PlannerPtr &planner) {
+                    if (runIndex > 0)
+                        saveLog();  // the run that just finished is on disk before the next one starts
+                    if (interruptRequested)
+                        throw StopBenchmark();
+                    // every run starts from an empty atlas (its anchors, start and goal, stay)
+                    if (kind == SpaceKind::Atlas || kind == SpaceKind::TangentBundle)
+                    {
+                        ctx.setup()->getStateSpace()->as<ob::AtlasStateSpace>()->clear();
+                        // the query's states cache the charts they were found in: those charts are gone
+                        const auto pdef = ctx.setup()->getProblemDefinition();
+                        for (unsigned int k = 0; k < pdef->getStartStateCount(); ++k)
+                            pdef->getStartState(k)->as<ob::AtlasStateSpace::StateType>()->setChart(nullptr);
+                        if (auto goals = std::dynamic_pointer_cast<ob::GoalStates>(pdef->getGoal()))
+                            for (std::size_t k = 0; k < goals->getStateCount(); ++k)
+                                goals->getState(k)->as<ob::AtlasStateSpace::StateType>()->setChart(nullptr);
+                    }
+                    planner->clear();
+                });
+                bench.setPostRunEvent([&](const ob::PlannerPtr &planner, ompl::tools::Benchmark::RunProperties &run) {
+                    ++runIndex;
+                    const auto pdef = planner->getProblemDefinition();
+                    const bool exact = pdef->hasExactSolution();
+                    std::string status = "Timeout";
+                    if (auto it = run.find("status ENUM"); it != run.end())
+                        status = ob::PlannerStatus(static_cast<ob::PlannerStatus::StatusType>(std::stoi(it->second))).asString();
+                    const auto *cp = dynamic_cast<const planning::ContinuationPlanner *>(planner.get());
+                    if (cp != nullptr && cp->provedInfeasible())
+                        status = "Infeasible";
+                    std::size_t charts = cp != nullptr ? cp->chartCount() : ctx.charts();
+                    bool verified = false;
+                    std::ostringstream line;
+                    if (exact)
+                    {
+                        const auto *path = pdef->getSolutionPath()->as<og::PathGeometric>();
+                        std::vector<Eigen::VectorXd> ys;
+                        for (std::size_t k = 0; k < path->getStateCount(); ++k)
+                            ys.push_back(ctx.motionCoordinates(path->getState(k)));
+                        const auto poses = densify(ctx.motion(), ys);
+                        const auto v = verifyPath(ctx.taskSpace(), poses, true);
+                        verified = v.feasible;
+                        run["min margin REAL"] = std::to_string(v.check.minMargin);
+                        run["violations INTEGER"] = std::to_string(v.check.violations);
+                        run["pose path length REAL"] = std::to_string(v.length);
+                    }
+                    run["verified BOOLEAN"] = verified ? "1" : "0";
+                    run["charts INTEGER"] = std::to_string(charts);
+                    run["planner status STRING"] = status;
+                    if (progress)
+                    {
+                        line << "[" << runIndex << "/" << totalRuns << "] " << config.name << " " << planner->getName()
+                             << ": " << status << (exact ? (verified ? ", verified" : ", REJECTED by the verifier") : "")
+                             << ", " << run["time REAL"] << " s, " << charts << " charts";
+                        progress(line.str());
+                    }
+                });
+
+                ompl::tools::Benchmark::Request req(request.timeLimit, request.memLimit, left, 0.05,
+                                                    /*displayProgress=*/false, /*saveConsoleOutput=*/false,
+                                                    /*simplify=*/false);
+                // OMPL's constrained-space sanity check (run when the benchmark records the setup) compares the
+                // analytic Jacobian with its own finite differences at a 1e-8 tolerance its approximation cannot
+                // meet, and logs an error; cablenav's Jacobians are checked against finite differences in its tests
+                const auto level = ompl::msg::getLogLevel();
+                auto *handler = ompl::msg::getOutputHandler();  // benchmark() replaces it while it runs
+                ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+                bool stopped = false;
+                try
+                {
+                    bench.benchmark(req);
+                }
+                catch (const StopBenchmark &)
+                {
+                    stopped = true;
+                }
+                ompl::msg::useOutputHandler(handler);
+                ompl::msg::setLogLevel(level);
+                log = saveLog();
+                if (stopped || interruptRequested)
+                    throw BenchmarkInterrupted(logs, alreadyDone + runIndex);
+            }
         }
         return logs;
     }

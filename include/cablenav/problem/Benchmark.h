@@ -1,5 +1,6 @@
 #pragma once
 
+#include <exception>
 #include <functional>
 #include <string>
 #include <vector>
@@ -27,8 +28,46 @@ namespace cablenav::problem
     ///   planner status STRING
     /// (the verifier's view of the raw path, the problem's cost metric); the log's version line names OMPL 1.5.2 and
     /// cablenav. \p progress gets one line per run. Returns the log files written.
+    ///
+    /// Nothing finished is lost: the log of a space is rewritten (atomically) after every run, so that a crash or
+    /// a kill leaves every finished run on disk. With \p resume, the runs a log already holds (per planner) are not
+    /// run again: only the missing ones are, and their runs are merged into that log. SIGINT (Ctrl-C) while it runs
+    /// lets the current run finish, saves the logs and throws BenchmarkInterrupted (a second Ctrl-C ends the
+    /// process at once, the logs holding every run finished before). Every planner and parameter is checked (as
+    /// checkBenchmark) before the first run.
     std::vector<std::string> runBenchmark(const Problem &config, const BenchmarkRequest &request,
-                                          const std::function<void(const std::string &)> &progress = {});
+                                          const std::function<void(const std::string &)> &progress = {},
+                                          bool resume = false);
+
+    /// \brief Build every planner of the request on its space (no planning): throws InputError for a bad planner
+    /// name or parameter, so that a benchmark fails before its first run rather than after hours.
+    void checkBenchmark(const Problem &config, const BenchmarkRequest &request);
+
+    /// \brief runBenchmark was interrupted (SIGINT): the logs hold every finished run.
+    class BenchmarkInterrupted : public std::exception
+    {
+    public:
+        BenchmarkInterrupted(std::vector<std::string> logs, std::size_t runs);
+        const char *what() const noexcept override
+        {
+            return what_.c_str();
+        }
+        /// \brief The log files written (complete, or with the runs finished before the interruption).
+        const std::vector<std::string> &logs() const
+        {
+            return logs_;
+        }
+        /// \brief Finished runs in the logs of this configuration.
+        std::size_t runs() const
+        {
+            return runs_;
+        }
+
+    private:
+        std::vector<std::string> logs_;
+        std::size_t runs_;
+        std::string what_;
+    };
 
     /// \brief cablenav's version (CMake project version).
     const char *version();
