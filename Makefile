@@ -15,7 +15,7 @@ APT_PACKAGES := libompl-dev libeigen3-dev libboost-serialization-dev libboost-fi
                 python3-dev python3-venv libflint-arb-dev libflint-dev libfcl-dev libassimp-dev ffmpeg
 PY_PACKAGES := nanobind scikit-build-core numpy matplotlib pillow pytest hypothesis ompl==2.0.1
 
-.PHONY: demo test system venv cpp python bench table1 table1-quick clean
+.PHONY: demo test system venv cpp python bench table1 table1-quick clean asan test-sanitize fuzz stress-sanitize
 
 # --- set-up -------------------------------------------------------------------------------------------------
 system:
@@ -72,6 +72,42 @@ bench: python cpp
 	$(PY) benchmarks/bench_evaluate.py
 	$(BUILD)/benchmarks/bench_constraint
 	$(PY) benchmarks/bench_constraint.py
+
+# --- reliability (README: Reliability) -------------------------------------------------------------------------
+# the C++ library, its tests and the benchmark runner under AddressSanitizer + UBSan (build/asan, -O1), then one
+# short run of every planner (benchmarks/sanitize/every_planner.cfg); any report ends the run with an error
+ASAN_BUILD := build/asan
+SANITIZE := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+SANITIZE_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1 \
+                UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+                LSAN_OPTIONS=suppressions=$(CURDIR)/benchmarks/sanitize/lsan.supp:print_suppressions=0
+
+asan: system
+	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g -DNDEBUG" \
+	  "-DCMAKE_CXX_FLAGS=$(SANITIZE)" "-DCMAKE_EXE_LINKER_FLAGS=$(SANITIZE)" "-DCMAKE_SHARED_LINKER_FLAGS=$(SANITIZE)" \
+	  -DCABLENAV_BUILD_TESTS=ON
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+
+test-sanitize: asan
+	$(SANITIZE_ENV) ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
+	rm -rf $(ASAN_BUILD)/every_planner
+	$(SANITIZE_ENV) $(ASAN_BUILD)/benchmarks/cablenav_benchmark benchmarks/sanitize/every_planner.cfg \
+	  --output $(ASAN_BUILD)/every_planner
+
+# repeated consecutive runs of every Table 1 row and planner under the sanitizers (STRESS_RUNS runs of
+# STRESS_LIMIT s each; the report's numbers: 20 runs of 0.3 s)
+STRESS_RUNS ?= 20
+STRESS_LIMIT ?= 0.3
+stress-sanitize: asan
+	rm -rf $(ASAN_BUILD)/stress
+	$(SANITIZE_ENV) $(ASAN_BUILD)/benchmarks/cablenav_benchmark benchmarks/table1/*.cfg --output $(ASAN_BUILD)/stress \
+	  --run-count $(STRESS_RUNS) --time-limit $(STRESS_LIMIT)
+
+# the fuzz tests of `make test` with 20 times the inputs and a fresh seed (printed; CABLENAV_FUZZ_SEED=N repeats)
+FUZZ_SEED ?= $(shell date +%s)
+fuzz: python
+	@echo "fuzz: seed $(FUZZ_SEED)"
+	CABLENAV_FUZZ_SCALE=20 CABLENAV_FUZZ_SEED=$(FUZZ_SEED) $(PY) -m pytest -q tests/python/test_fuzz_inputs.py
 
 clean:
 	rm -rf build demo
