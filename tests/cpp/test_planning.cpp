@@ -1,10 +1,12 @@
 // Planning setups for OMPL's planners on the navigation manifold (atlas, projected, tangent bundle) and on the
 // pose space (pointwise baselines); query validation; the verifier on the no-path query.
 #include <gtest/gtest.h>
+#include <ompl/base/spaces/constraint/AtlasStateSpace.h>
 #include <ompl/util/Console.h>
 
 #include "TestUtil.h"
 #include "cablenav/Errors.h"
+#include "cablenav/manifold/PoseMotionChecker.h"
 #include "cablenav/problem/Planning.h"
 
 using namespace cablenav;
@@ -47,39 +49,58 @@ TEST(OmplPlanners, RRTConnectOnTheAtlasSolvesRobot1AndRobot2)
 
 TEST(OmplPlanners, PointwiseBaselinePathGoesThroughTheVerifier)
 {
-    const auto pb = test::loadPaperProblem("robot1_qs_qg");
-    for (const char *spec : {"rrtconnect:pointwise", "rrtconnect:pointwise-naive"})
+    // the verified flag is the verifier's verdict on the returned path, not the planner's word: on the no-path
+    // query OMPL's discrete motion checks (pointwise-naive) return a path across the singularity, which the
+    // verifier rejects with violations; on a feasible query the pose-space motion validator's path passes it
     {
-        const auto r = plan(pb, spec, 10);
-        RecordProperty(std::string(spec) + "_solved", r.solved ? "true" : "false");
-        RecordProperty(std::string(spec) + "_verified", r.verified ? "true" : "false");
-        if (r.solved)
-        {
-            // whatever it is, the verifier re-checks the same path from scratch and agrees
-            const auto v = verifyPath(pb, r.path);
-            EXPECT_EQ(v.feasible, r.verified);
-        }
+        const auto r = plan(test::loadPaperProblem("robot1_nopath"), "rrtconnect:pointwise-naive", 5);
+        ASSERT_TRUE(r.solved) << r.status;
+        ASSERT_GE(r.path.size(), 2u);
+        EXPECT_FALSE(r.verified);
+        EXPECT_GT(r.verification.check.violations, 0u);
+        EXPECT_LT(r.verification.check.minMargin, 0);
+    }
+    {
+        const auto pb = test::loadPaperProblem("robot1_qs_qg");
+        const auto r = plan(pb, "rrtconnect:pointwise", 10);
+        ASSERT_TRUE(r.solved) << r.status;
+        EXPECT_TRUE(r.verified) << r.verification.describeViolation();
+        EXPECT_EQ(r.verification.check.violations, 0u);
+        EXPECT_GT(r.verification.check.minMargin, 0);
+        // the path runs from the start to the goal, and its samples are the verifier's
+        ASSERT_GE(r.path.size(), 2u);
+        EXPECT_LT((r.path.front() - pb.start).norm(), 1e-9);
+        EXPECT_LT(manifold::PoseMotionChecker::poseDifference(r.path.back(), pb.goal).norm(), 1e-6);
+        EXPECT_GT(r.verification.check.samples, r.path.size() - 1);
     }
 }
 
 TEST(OmplPlanners, NoPlannerOnAnySpaceReturnsAVerifiedPathAcrossTheSingularity)
 {
-    const auto pb = test::loadPaperProblem("robot1_nopath");
+    const auto nopath = test::loadPaperProblem("robot1_nopath");
     for (const char *spec : {"rrtconnect:atlas", "rrtconnect:projected", "rrtconnect:tangent-bundle",
                              "rrtconnect:pointwise", "rrtconnect:pointwise-naive", "kpiece1:atlas", "rrt:atlas"})
     {
-        const auto r = plan(pb, spec, 2.0);
+        const auto r = plan(nopath, spec, 2.0);
         EXPECT_FALSE(r.verified) << spec;
         if (std::string(spec).find("naive") == std::string::npos)
         {
             EXPECT_FALSE(r.solved) << spec << ": the pose-space motion validator must reject every crossing";
         }
+        // the same planner with the same budget does solve a query without a singularity in the way: so the
+        // above is the motion validator at work, not a planner that never solves
+        const auto ok = plan(test::loadPaperProblem(std::string(spec) == "kpiece1:atlas" ? "robot1_qs1_qg"
+                                                                                          : "robot1_qs2_qg"),
+                             spec, 2.0);
+        EXPECT_TRUE(ok.solved && ok.verified) << spec << ": " << ok.status;
     }
 }
 
 TEST(OmplPlanners, EveryPlannerNameBuildsAndRuns)
 {
     const auto pb = test::loadPaperProblem("robot1_qs2_qg");
+    std::size_t solved = 0, runs = 0;
+    bool rrtconnectPointwiseSolved = false;
     for (const auto &name : plannerNames())
     {
         if (name.rfind("atlas-", 0) == 0)
@@ -87,6 +108,22 @@ TEST(OmplPlanners, EveryPlannerNameBuildsAndRuns)
         for (const char *space : {":atlas", ":pointwise"})
         {
             const auto r = plan(pb, name + space, 0.2);
+            ++runs;
+            EXPECT_EQ(r.planner, name + space);
+            EXPECT_TRUE(r.status == "Exact solution" || r.status == "Approximate solution" || r.status == "Timeout")
+                << name << space << ": " << r.status;
+            EXPECT_GT(r.time, 0) << name << space;
+            // a solved run has a path from the start to the goal; an unsolved one none
+            EXPECT_EQ(r.solved, !r.path.empty()) << name << space;
+            if (name + space == "rrtconnect:pointwise")
+                rrtconnectPointwiseSolved = r.solved && r.verified;
+            if (r.solved)
+            {
+                ++solved;
+                EXPECT_LT((r.path.front() - pb.start).norm(), 1e-9) << name << space;
+                EXPECT_LT(manifold::PoseMotionChecker::poseDifference(r.path.back(), pb.goal).norm(), 1e-6)
+                    << name << space;
+            }
             // planners that do not check their motions through the motion validator (PDST propagates by
             // interpolation) can return paths the verifier rejects: then it must have found a violation
             if (r.solved && !r.verified)
@@ -96,19 +133,69 @@ TEST(OmplPlanners, EveryPlannerNameBuildsAndRuns)
             }
         }
     }
+    RecordProperty("solved", std::to_string(solved) + " of " + std::to_string(runs));
+    // robot1_qs2_qg is the easy row: RRTConnect in pose space solves it in a few hundredths of a second
+    EXPECT_TRUE(rrtconnectPointwiseSolved);
+    EXPECT_GE(solved, 1u);
 }
 
 TEST(OmplPlanners, ParametersFromFileAndCall)
 {
     auto pb = test::loadPaperProblem("robot1_qs2_qg");
     pb.sections["space.rho"] = "0.3";
+    pb.sections["space.epsilon"] = "0.2";
     pb.sections["planner.rrtconnect.range"] = "0.25";
     PlanningContext ctx(pb, "rrtconnect:atlas", {{"epsilon", "0.05"}});
     std::string v;
     EXPECT_TRUE(ctx.setup()->getPlanner()->params().getParam("range", v));
     EXPECT_EQ(std::stod(v), 0.25);
+    // the space parameters reach the atlas: rho from the file, epsilon from the call (which overrides the file)
+    const auto *atlas = ctx.setup()->getStateSpace()->as<ompl::base::AtlasStateSpace>();
+    EXPECT_DOUBLE_EQ(atlas->getRho(), 0.3);
+    EXPECT_DOUBLE_EQ(atlas->getEpsilon(), 0.05);
+    PlanningContext fileOnly(pb, "rrtconnect:atlas");
+    EXPECT_DOUBLE_EQ(fileOnly.setup()->getStateSpace()->as<ompl::base::AtlasStateSpace>()->getEpsilon(), 0.2);
     EXPECT_NE(errorOf(pb, "rrtconnect:atlas", {{"no_such_param", "1"}}).find("unknown parameter"), std::string::npos);
     EXPECT_NE(errorOf(pb, "rrtconnect:pointwise", {{"rho", "0.2"}}).find("atlas"), std::string::npos);
+}
+
+TEST(OmplPlanners, ParameterValuesOutOfRangeAreInputErrors)
+{
+    // found by the fuzzer (tests/python/test_fuzz_inputs.py): OMPL's own conversions accepted these silently
+    const auto pb = test::loadPaperProblem("robot1_qs2_qg");
+    EXPECT_NE(errorOf(pb, "rrtconnect:atlas", {{"range", "-1"}}).find("expected a number >= 0"), std::string::npos);
+    EXPECT_NE(errorOf(pb, "rrt:atlas", {{"goal_bias", "2"}}).find("[0, 1]"), std::string::npos);
+    EXPECT_NE(errorOf(pb, "rrtconnect:atlas", {{"intermediate_states", "maybe"}}).find("0 or 1"), std::string::npos);
+    EXPECT_NE(errorOf(pb, "atlas-astar", {{"max_charts", "1e308"}}).find("max_charts"), std::string::npos);
+    EXPECT_NE(errorOf(pb, "atlas-astar", {{"max_charts", "-5"}}).find("max_charts"), std::string::npos);
+    EXPECT_NE(errorOf(pb, "atlas-astar", {{"smoothing", "nan"}}).find("0 or 1"), std::string::npos);
+    EXPECT_NE(errorOf(pb, "rrtconnect:atlas", {{"exploration", "-1"}}).find("exploration"), std::string::npos);
+    EXPECT_NE(errorOf(pb, "rrtconnect:atlas", {{"max_charts_per_extension", "3.5"}}).find("an integer"),
+              std::string::npos);
+    EXPECT_NE(errorOf(pb, "rrtconnect:atlas", {{"motion_resolution", "1e-320"}}).find("motion_resolution"),
+              std::string::npos);
+    EXPECT_NE(errorOf(pb, "rrtconnect:atlas", {{"position_bound", "-1"}}).find("position_bound"), std::string::npos);
+    EXPECT_NE(errorOf(pb, "rrtconnect:atlas", {{"rho", std::string("0.1\0x", 5)}}).find("expected a number"),
+              std::string::npos);
+    // in range: accepted
+    EXPECT_EQ(errorOf(pb, "rrtconnect:atlas", {{"range", "0.3"}, {"intermediate_states", "true"}}), "");
+    EXPECT_EQ(errorOf(pb, "atlas-astar", {{"max_charts", "50"}, {"smoothing", "0"}}), "");
+}
+
+TEST(OmplPlanners, ChartLimitGivesTimeoutAndALargerLimitSolves)
+{
+    // max_charts reaches the continuation planner through the context: a tiny limit stops it (Timeout, no path),
+    // the default one solves; a planner that never solves, or ignores max_charts, fails one of the two
+    const auto pb = test::loadPaperProblem("robot1_qs2_qg");
+    const auto small = plan(pb, "atlas-astar", 60, {{"max_charts", "5"}});
+    EXPECT_EQ(small.status, "Timeout") << small.message;
+    EXPECT_FALSE(small.solved);
+    EXPECT_TRUE(small.path.empty());
+    EXPECT_LE(small.charts, 5u) << small.message;
+    EXPECT_NE(small.message.find("max_charts = 5"), std::string::npos) << small.message;
+    const auto large = plan(pb, "atlas-astar", 60, {{"max_charts", "200000"}});
+    EXPECT_TRUE(large.solved && large.verified) << large.status << ": " << large.message;
+    EXPECT_GT(large.charts, 5u);
 }
 
 TEST(QueryValidation, BadInputIsAnInputErrorNamingTheProblem)

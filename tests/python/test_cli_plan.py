@@ -10,7 +10,15 @@ import pytest
 
 import cablenav
 from cablenav import planning
-from conftest import ROBOT1, ROBOT1_NOPATH, ROBOT2_Q1_Q2, ROBOT2_Q2_Q3, assert_one_line_error, parse_json_line
+from conftest import (
+    PROBLEMS,
+    ROBOT1,
+    ROBOT1_NOPATH,
+    ROBOT2_Q1_Q2,
+    ROBOT2_Q2_Q3,
+    assert_one_line_error,
+    parse_json_line,
+)
 
 PLAN_FIELDS = {
     "problem",
@@ -103,6 +111,13 @@ def test_plan_no_path_exits_1(cablenav_cli, tmp_path):
     assert j["min_margin"] is None and j["length"] is None and j["path_file"] is None and j["path_poses"] == 0
     assert j["charts"] == 0 and j["first_violation"] is None
     assert not out.exists()
+    # the same planner and time limit solve a query without a singularity in the way: the exit 1 above is the
+    # pose-space motion validator rejecting every crossing, not a planner that never solves
+    r = cablenav_cli("plan", PROBLEMS / "robot1_qs2_qg.cfg", "--planner", "rrtconnect:pointwise", "-t", "0.5",
+                     "--seed", "1", "-o", out)
+    assert r.returncode == 0, r.stderr
+    j = parse_json_line(r.stdout)
+    assert j["solved"] is True and j["verified"] is True and out.exists()
 
 
 def test_plan_unverified_path_exits_1(cablenav_cli, tmp_path):
@@ -118,23 +133,34 @@ def test_plan_unverified_path_exits_1(cablenav_cli, tmp_path):
 
 
 def test_plan_sphere_with_params(cablenav_cli, tmp_path):
-    r = cablenav_cli(
-        "plan",
-        ROBOT2_Q1_Q2,
-        "--planner",
-        "atlas-astar",
-        "--param",
-        "radius=0.08",
-        "--param",
-        "smoothing=0",
-        "--seed",
-        "3",
-        "-t",
-        "20",
-    )
-    assert r.returncode == 0, r.stderr
-    j = parse_json_line(r.stdout)
+    def run(smoothing):
+        atlas = tmp_path / f"atlas{smoothing}.csv"
+        r = cablenav_cli(
+            "plan",
+            ROBOT2_Q1_Q2,
+            "--planner",
+            "atlas-astar",
+            "--param",
+            "radius=0.08",
+            "--param",
+            f"smoothing={smoothing}",
+            "--seed",
+            "3",
+            "-t",
+            "20",
+            "--atlas-output",
+            atlas,
+        )
+        assert r.returncode == 0, r.stderr
+        return parse_json_line(r.stdout), planning.read_atlas_csv(atlas)
+
+    j, atlas = run(0)
     assert j["verified"] is True and j["time_limit"] == 20 and j["path_file"] is None
+    # the parameters reached the planner: every chart has radius 0.08 at most, and the largest is 0.08; without
+    # smoothing the path keeps every chart centre of the graph path, with it fewer states remain
+    assert atlas.radius.max() == 0.08
+    smoothed, _ = run(1)
+    assert smoothed["verified"] is True and smoothed["states"] < j["states"]
 
 
 def test_plan_verbose_shows_ompl_info(cablenav_cli):

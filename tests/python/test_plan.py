@@ -108,8 +108,16 @@ def test_seed_makes_runs_repeatable():
 
 
 def test_parameters_of_any_type(robot1):
-    r = cablenav.plan(robot1, "atlas-gbf", seed=1, radius=0.08, smoothing=False, max_charts=20000)
+    # every keyword reaches the planner: radius is the atlas' chart radius, smoothing=False keeps every chart
+    # centre of the graph path (more states than the smoothed path), a tiny max_charts stops the search
+    pl = cablenav.Planner(robot1, "atlas-gbf", seed=1, radius=0.08, smoothing=False)
+    r = pl.plan()
     assert r.verified
+    assert pl.atlas().radius.max() == 0.08
+    smoothed = cablenav.plan(robot1, "atlas-gbf", seed=1, radius=np.float64(0.08), smoothing=True)
+    assert smoothed.verified and smoothed.states < r.states
+    capped = cablenav.plan(robot1, "atlas-gbf", seed=1, radius=0.08, max_charts=np.int64(5))
+    assert not capped.solved and capped.status == "Timeout" and capped.charts <= 5
     assert planning.param_map({"a": True, "b": False, "c": 3, "d": 0.1, "e": "x", "f": np.float64(2.5)}) == {
         "a": "1",
         "b": "0",
