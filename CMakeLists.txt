@@ -12,6 +12,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 add_compile_options(-Wall -Wextra)
+# Debian's libompl is built against Eigen 3.3, cablenav against Eigen 3.4: the template instances (PartialPivLU,
+# ColPivHouseholderQR, ... of MatrixXd) that our static libraries define must not be exported from our executables
+# and modules, or libompl's calls bind to them (another layout: heap corruption in BIT*'s informed sampler)
+add_link_options(-Wl,--exclude-libs,ALL)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost REQUIRED COMPONENTS program_options)

@@ -168,9 +168,9 @@ TEST(OmplPlanners, ParameterValuesOutOfRangeAreInputErrors)
     EXPECT_NE(errorOf(pb, "rrtconnect:atlas", {{"intermediate_states", "maybe"}}).find("0 or 1"), std::string::npos);
     EXPECT_NE(errorOf(pb, "atlas-astar", {{"max_charts", "1e308"}}).find("max_charts"), std::string::npos);
     EXPECT_NE(errorOf(pb, "atlas-astar", {{"max_charts", "-5"}}).find("max_charts"), std::string::npos);
-    EXPECT_NE(errorOf(pb, "atlas-astar", {{"smoothing", "nan"}}).find("0 or 1"), std::string::npos);
+    EXPECT_NE(errorOf(pb, "atlas-astar", {{"smoothing", "nan"}}).find("smoothing"), std::string::npos);
     EXPECT_NE(errorOf(pb, "rrtconnect:atlas", {{"exploration", "-1"}}).find("exploration"), std::string::npos);
-    EXPECT_NE(errorOf(pb, "rrtconnect:atlas", {{"max_charts_per_extension", "3.5"}}).find("an integer"),
+    EXPECT_NE(errorOf(pb, "rrtconnect:atlas", {{"max_charts_per_extension", "3.5"}}).find("max_charts_per_extension"),
               std::string::npos);
     EXPECT_NE(errorOf(pb, "rrtconnect:atlas", {{"motion_resolution", "1e-320"}}).find("motion_resolution"),
               std::string::npos);
