@@ -189,7 +189,7 @@ BAD_PLAN_ARGS = {
     "unknown_planner": (["--planner", "rrtfoo:atlas"], 'unknown planner "rrtfoo"'),
     "unknown_space": (["--planner", "rrtconnect:manifold"], 'unknown space "manifold"'),
     "unknown_parameter": (["--param", "rnage=0.1"], 'unknown parameter "rnage"'),
-    "bad_parameter_value": (["--param", "range=abc"], 'parameter "range" of rrtconnect:atlas: cannot set it to "abc"'),
+    "bad_parameter_value": (["--param", "range=abc"], 'parameter "range" of rrtconnect:atlas: expected a finite number, got "abc"'),
     "parameter_syntax": (["--param", "range"], "expected NAME=VALUE"),
     "parameter_twice": (["--param", "range=1", "--param", "range=2"], "range given twice"),
     "bad_time_limit": (["--time-limit", "-1"], "--time-limit"),

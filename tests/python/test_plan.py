@@ -232,7 +232,7 @@ BAD_PLANS = {
     "unknown_parameter": (dict(planner="rrtconnect:atlas", params={"rnage": 0.1}), 'unknown parameter "rnage"'),
     "bad_parameter_value": (
         dict(planner="rrtconnect:atlas", params={"range": "abc"}),
-        'parameter "range" of rrtconnect:atlas: cannot set it to "abc"',
+        'parameter "range" of rrtconnect:atlas: expected a finite number, got "abc"',
     ),
     "bad_strategy": (dict(planner="atlas-astar", params={"strategy": "dfs"}), "strategy"),
     "negative_radius": (dict(planner="atlas-gbf", params={"radius": -1}), "radius"),
