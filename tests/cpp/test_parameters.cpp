@@ -74,7 +74,7 @@ TEST(Parameters, ValuesAreTypeAndRangeChecked)
     EXPECT_NE(errorOf(pb, "atlas-astar", {{"continuation.epsilon", "-1"}}).find("expected a number in"), std::string::npos);
     EXPECT_NE(errorOf(pb, "atlas-astar", {{"continuation.max_charts", "2.5"}}).find("integer"), std::string::npos);
     EXPECT_NE(errorOf(pb, "atlas-astar", {{"continuation.smoothing", "maybe"}}).find("true or false"), std::string::npos);
-    EXPECT_NE(errorOf(pb, "atlas-astar", {{"space.motion_resolution", "0"}}).find("(0, inf)"), std::string::npos);
+    EXPECT_NE(errorOf(pb, "atlas-astar", {{"space.motion_resolution", "0"}}).find("[1e-06, inf)"), std::string::npos);
     EXPECT_NE(errorOf(pb, "atlas-astar", {{"epsilon", "0.01"}}).find("ambiguous"), std::string::npos);
     Problem bad = pb;
     bad.sections["space.rho"] = "abc";
