@@ -12,6 +12,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 add_compile_options(-Wall -Wextra)
+# Debian's libompl is built against Eigen 3.3, cablenav against Eigen 3.4: the template instances (PartialPivLU,
+# ColPivHouseholderQR, ... of MatrixXd) that our static libraries define must not be exported from our executables
+# and modules, or libompl's calls bind to them (another layout: heap corruption in BIT*'s informed sampler)
+add_link_options(-Wl,--exclude-libs,ALL)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost REQUIRED COMPONENTS program_options)
@@ -90,7 +94,10 @@ add_library(cablenav_problem
   src/problem/Planning.cpp
   src/problem/Benchmark.cpp
   src/problem/PrecheckedPlanner.cpp
-  src/problem/Corridor.cpp)
+  src/problem/Corridor.cpp
+  src/problem/BenchmarkLog.cpp
+  src/problem/ParameterCheck.cpp
+  src/problem/TextCheck.cpp)
 target_compile_definitions(cablenav_problem PRIVATE CABLENAV_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cablenav_problem PUBLIC cablenav_planning cablenav_collision PRIVATE Boost::program_options)
 add_library(cablenav::problem ALIAS cablenav_problem)

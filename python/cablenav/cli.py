@@ -703,6 +703,12 @@ def add_bench(sub) -> argparse.ArgumentParser:
         help="try the det J sign certificate before each run's search (default: the file's [space] precheck, "
         "else off, so that the search itself is timed)",
     )
+    p.add_argument(
+        "--resume",
+        action="store_true",
+        help="keep the runs the existing logs hold (each log is rewritten after every run) and run only the missing "
+        "ones; Ctrl-C saves the finished runs and exits 130",
+    )
     p.set_defaults(run=run_bench)
     return p
 
@@ -716,14 +722,19 @@ def run_bench(args) -> int:
     for config in args.configs:
         if not os.path.isfile(config):
             raise CliError(f"{config}: cannot open the benchmark configuration")
-        logs += _core.run_benchmark(
-            config,
-            output=args.output or "",
-            time_limit=args.time_limit,
-            run_count=args.run_count,
-            progress=lambda line: print(line, flush=True),
-            precheck=None if args.precheck is None else args.precheck == "on",
-        )
+        try:
+            logs += _core.run_benchmark(
+                config,
+                output=args.output or "",
+                time_limit=args.time_limit,
+                run_count=args.run_count,
+                progress=lambda line: print(line, flush=True),
+                resume=args.resume,
+                precheck=None if args.precheck is None else args.precheck == "on",
+            )
+        except KeyboardInterrupt as e:  # the C++ runner saved every finished run
+            sys.stderr.write(f"{PROG}: bench: {config}: {_one_line(str(e) or 'interrupted')}\n")
+            return 130
     for log in logs:
         print(f"log: {log}")
     if args.db:

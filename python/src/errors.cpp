@@ -11,6 +11,7 @@
 
 #include "bindings.h"
 #include "cablenav/Errors.h"
+#include "cablenav/problem/TextCheck.h"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -39,6 +40,7 @@ namespace cablenav::python
         // Translators are tried newest first: ProblemFileError (which also carries .file and .key) before
         // InputError, before nanobind's defaults (std::invalid_argument -> ValueError, ...).
         nb::exception<InputError> inputError(m, "InputError", PyExc_ValueError);
+        static PyObject *inputErrorType = inputError.ptr();
         inputError.doc() = "Bad input (a model, a file, a key or a value of the wrong form); a ValueError.";
         nb::exception<ProblemFileError> fileError(m, "ProblemFileError", inputError);
         fileError.doc() = "An error in a problem file; the message starts with \"FILE: KEY: \". Raised errors carry "
@@ -54,7 +56,7 @@ namespace cablenav::python
                     const nb::handle type(static_cast<PyObject *>(payload));
                     try
                     {
-                        nb::object exc = type(e.what());
+                        nb::object exc = type(problem::printableText(e.what()));
                         exc.attr("file") = e.file();
                         exc.attr("key") = e.key();
                         PyErr_SetObject(type.ptr(), exc.ptr());
@@ -63,6 +65,10 @@ namespace cablenav::python
                     {
                         pe.restore();
                     }
+                }
+                catch (const InputError &e)  // valid one-line UTF-8 whatever bytes a file quoted
+                {
+                    PyErr_SetString(inputErrorType, problem::printableText(e.what()).c_str());
                 }
             },
             fileError.ptr());
@@ -75,7 +81,8 @@ namespace cablenav::python
                 }
                 catch (const ompl::Exception &e)
                 {
-                    PyErr_SetString(static_cast<PyObject *>(payload), (std::string("OMPL: ") + e.what()).c_str());
+                    PyErr_SetString(static_cast<PyObject *>(payload),
+                                    problem::printableText(std::string("OMPL: ") + e.what()).c_str());
                 }
             },
             inputError.ptr());
