@@ -37,7 +37,7 @@ add_library(cablenav_model
   src/model/SphereTask.cpp
   src/model/PoseCost.cpp
   src/model/ArbKinematics.cpp
-  src/model/DetJCertificate.cpp)
+  src/model/DetJCertificate.cpp
   src/model/SegmentCertifier.cpp)
 target_include_directories(cablenav_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -255,7 +255,7 @@ def certification(problem: Problem, q: np.ndarray, threshold: float = 0.0) -> Di
     refuted = None
     if c.refuted:
         refuted = (
-            f"segment {c.refuted_segment} (t = {c.violation_t:.6g}) at pose {_fmt_pose(c.violation_pose)}: "
+            f"segment {c.refuted_segment} (t = {c.violation_t:.6g}) at pose ({', '.join(f'{v:.6g}' for v in c.violation_pose)}): "
             f"{c.violation_name} < {c.violation_upper_bound:.6g} (proved)"
         )
     return dict(

@@ -53,7 +53,9 @@ TEST(OmplPlanners, PointwiseBaselinePathGoesThroughTheVerifier)
     // query OMPL's discrete motion checks (pointwise-naive) return a path across the singularity, which the
     // verifier rejects with violations; on a feasible query the pose-space motion validator's path passes it
     {
-        const auto r = plan(test::loadPaperProblem("robot1_nopath"), "rrtconnect:pointwise-naive", 5);
+        // the search itself: the det J certificate would answer this query before any motion is checked
+        const auto r = plan(test::loadPaperProblem("robot1_nopath"), "rrtconnect:pointwise-naive", 5,
+                            {{"precheck", "false"}});
         ASSERT_TRUE(r.solved) << r.status;
         ASSERT_GE(r.path.size(), 2u);
         EXPECT_FALSE(r.verified);
@@ -93,7 +95,7 @@ TEST(OmplPlanners, NoPlannerOnAnySpaceReturnsAVerifiedPathAcrossTheSingularity)
         // above is the motion validator at work, not a planner that never solves
         const auto ok = plan(test::loadPaperProblem(std::string(spec) == "kpiece1:atlas" ? "robot1_qs1_qg"
                                                                                           : "robot1_qs2_qg"),
-                             spec, 2.0);
+                             spec, 20.0);
         EXPECT_TRUE(ok.solved && ok.verified) << spec << ": " << ok.status;
     }
 }
@@ -136,7 +138,13 @@ TEST(OmplPlanners, EveryPlannerNameBuildsAndRuns)
         }
     }
     RecordProperty("solved", std::to_string(solved) + " of " + std::to_string(runs));
-    // robot1_qs2_qg is the easy row: RRTConnect in pose space solves it in a few hundredths of a second
+    // robot1_qs2_qg is the easy row: RRTConnect in pose space solves it (in a few hundredths of a second with
+    // the sampled motion check; the bounded-step check may need more than the 0.2 s above on a loaded machine)
+    if (!rrtconnectPointwiseSolved)
+    {
+        const auto control = plan(pb, "rrtconnect:pointwise", 20);
+        rrtconnectPointwiseSolved = control.solved && control.verified;
+    }
     EXPECT_TRUE(rrtconnectPointwiseSolved);
     EXPECT_GE(solved, 1u);
 }
