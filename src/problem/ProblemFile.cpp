@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -444,7 +445,7 @@ namespace cablenav::problem
     Problem loadBenchmarkConfig(const std::string &path)
     {
         std::ifstream in(path);
-        if (!in)
+        if (!in || std::filesystem::is_directory(path))
             throw ProblemFileError(path, "", "cannot open the file (expected a readable benchmark configuration)");
         const auto entries = readIni(in, path);
         std::string problemRef;
@@ -469,7 +470,7 @@ namespace cablenav::problem
                 ref = path.substr(0, slash + 1) + ref;
         }
         std::ifstream pin(ref);
-        if (!pin)
+        if (!pin || std::filesystem::is_directory(ref))
             throw ProblemFileError(path, "benchmark.problem", "cannot open the problem file \"" + ref + "\"");
         Problem pb = parseProblem(pin, ref);
         pb.configFile = path;
@@ -484,7 +485,7 @@ namespace cablenav::problem
     Problem loadProblem(const std::string &path)
     {
         std::ifstream in(path);
-        if (!in)
+        if (!in || std::filesystem::is_directory(path))
             throw ProblemFileError(path, "", "cannot open the file (expected a readable problem file)");
         return parseProblem(in, path);
     }

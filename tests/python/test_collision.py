@@ -102,7 +102,7 @@ def test_blocked_query_is_solved_around_the_obstacle(blocked_plan):
     assert r.solved, r.message
     assert r.verified
     # every pose and motion re-checked: FCL at dense poses, and an independent numpy distance check
-    step = 0.0005
+    step = 0.0001
     q = dense(np.asarray(r.path), step=step)
     assert not any(_core.collision_check_pose(pb, p)["collides"] for p in q[::5])
     # between two dense poses a cable point moves at most 3 step |b| (|dangles| <= step each: |omega| <= 3 step)
@@ -126,9 +126,10 @@ def test_robot2_blocked_query_is_solved_around_the_obstacle():
     pb = cablenav.load_problem(ROBOT2_BLOCKED)
     r = cablenav.plan(pb, "atlas-astar", time_limit=60, seed=1)
     assert r.solved and r.verified, r.message
-    q = dense(np.asarray(r.path), step=0.001)
+    step = 0.0002  # the path passes about 0.1 mm from the box: dense enough that the samples decide it
+    q = dense(np.asarray(r.path), step=step)
     # between two dense poses a cable point moves at most |dp| + 3 step |b|
-    move = 3 * 0.001 * float(np.linalg.norm(np.asarray(pb.platform_anchors), axis=1).max()) + float(
+    move = 3 * step * float(np.linalg.norm(np.asarray(pb.platform_anchors), axis=1).max()) + float(
         np.max(np.linalg.norm(np.diff(q[:, :3], axis=0), axis=1))
     )
     assert independent_cable_box_clearance(pb, q) > 0.5 * move

@@ -34,7 +34,7 @@ def test_cli_corridor_bounded_bracket_ends_hold(cablenav_cli, tmp_path):
     lo, hi = j["clearance_with_path"], j["clearance_without_path"]
     assert 0 < lo < hi and j["searches"] == 2 and len(j["search_log"]) == 2
     assert [s["outcome"] for s in j["search_log"]] == ["path", "no path"]
-    assert j["without_proof"] == "exhaustion" and "at resolution" in j["without_reason"]
+    assert j["without_proof"] == "exhaustion" and "no path with every tension margin" in j["without_reason"]
     assert lo <= 0.004 <= hi  # the reference implementation: connected at 0.001 N, disconnected at 0.005 N
     assert j["path_file"] == str(out) and out.exists() and j["path_verified"] is True
     assert j["path_min_tension_margin"] >= lo * (1 - 1e-5)
