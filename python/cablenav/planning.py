@@ -310,7 +310,11 @@ def verify_path(
     if certify:
         if not math.isfinite(float(threshold)):
             raise InputError(f"threshold: expected a finite number, got {threshold!r}")
-        out = dataclasses.replace(out, **certification(pb, q, threshold))
+        cert = certification(pb, q, threshold)
+        # with geometry, "certified" also needs the verifier's collision proof (conservative advancement)
+        if out.collision_checked and not out.collision_free:
+            cert["certified"] = False
+        out = dataclasses.replace(out, **cert)
     return out
 
 

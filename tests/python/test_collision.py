@@ -95,6 +95,9 @@ def test_obstacle_blocks_the_obstacle_free_path(blocked_plan, free_robot1):
     v = cablenav.verify_path(pb, free.path)
     assert not v.feasible and not v.collision_free
     assert "obstacle post" in v.first_collision
+    # its wrench margins are proven, but a colliding path is never "certified"
+    assert cablenav.verify_path(cablenav.load_problem(ROBOT1), free.path, certify=True).certified
+    assert cablenav.verify_path(pb, free.path, certify=True).certified is False
 
 
 def test_blocked_query_is_solved_around_the_obstacle(blocked_plan):
