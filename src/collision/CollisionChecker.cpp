@@ -266,6 +266,24 @@ namespace cablenav::collision
             return (x - (p0 + t * d)).norm();
         }
 
+        /// The bodies at pose q: the platform's placement, each cable's base and platform end (base frame).
+        template <class Frame>
+        void setFrame(const model::HexapodModel &model, const SceneGeometry &g, const Pose &q, Frame &f)
+        {
+            const Mat3 R = model::rotation(model.orientation(), q[3], q[4], q[5]);
+            f.platform = fcl::Transform3d::Identity();
+            if (g.platform)
+            {
+                f.platform.linear() = R * g.platform->placement.linear();
+                f.platform.translation() = q.head<3>() + R * g.platform->placement.translation();
+            }
+            for (int i = 0; i < numCables; ++i)
+            {
+                f.base[i] = model.base()[i];
+                f.end[i] = q.head<3>() + R * model.platform()[i];
+            }
+        }
+
         /// A lower bound of a pair's distance from bounding spheres (FCL's local bounding sphere of the rigid
         /// bodies, aabb_center / aabb_radius) without a narrow-phase query; -inf for cable pairs.
         template <class Im, class Frame, class Pair>
@@ -306,18 +324,7 @@ namespace cablenav::collision
     {
         const auto &im = *impl_;
         Impl::Frame f;
-        const Mat3 R = model::rotation(model_->orientation(), q[3], q[4], q[5]);
-        f.platform = fcl::Transform3d::Identity();
-        if (geometry_.platform)
-        {
-            f.platform.linear() = R * geometry_.platform->placement.linear();
-            f.platform.translation() = q.head<3>() + R * geometry_.platform->placement.translation();
-        }
-        for (int i = 0; i < numCables; ++i)
-        {
-            f.base[i] = model_->base()[i];
-            f.end[i] = q.head<3>() + R * model_->platform()[i];
-        }
+        setFrame(*model_, geometry_, q, f);
         PoseCollision r;
         r.distance = std::numeric_limits<double>::infinity();
         for (const auto &p : im.pairs)
@@ -351,18 +358,7 @@ namespace cablenav::collision
     {
         const auto &im = *impl_;
         Impl::Frame f;
-        const Mat3 R = model::rotation(model_->orientation(), q[3], q[4], q[5]);
-        f.platform = fcl::Transform3d::Identity();
-        if (geometry_.platform)
-        {
-            f.platform.linear() = R * geometry_.platform->placement.linear();
-            f.platform.translation() = q.head<3>() + R * geometry_.platform->placement.translation();
-        }
-        for (int i = 0; i < numCables; ++i)
-        {
-            f.base[i] = model_->base()[i];
-            f.end[i] = q.head<3>() + R * model_->platform()[i];
-        }
+        setFrame(*model_, geometry_, q, f);
         std::vector<double> out;
         for (const auto &p : im.pairs)
         {
@@ -442,18 +438,7 @@ namespace cablenav::collision
                 {
                     if (!frameReady)
                     {
-                        const Mat3 R = model::rotation(model_->orientation(), q[3], q[4], q[5]);
-                        f.platform = fcl::Transform3d::Identity();
-                        if (geometry_.platform)
-                        {
-                            f.platform.linear() = R * geometry_.platform->placement.linear();
-                            f.platform.translation() = q.head<3>() + R * geometry_.platform->placement.translation();
-                        }
-                        for (int i = 0; i < numCables; ++i)
-                        {
-                            f.base[i] = model_->base()[i];
-                            f.end[i] = q.head<3>() + R * model_->platform()[i];
-                        }
+                        setFrame(*model_, geometry_, q, f);
                         frameReady = true;
                     }
                     // a bounding-sphere bound that lasts for the rest of the motion spares the FCL query

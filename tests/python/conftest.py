@@ -24,6 +24,15 @@ PROBLEMS = ROOT / "benchmarks" / "problems"
 ROBOT1 = PROBLEMS / "robot1_qs_qg.cfg"
 
 
+def write_path(path, poses):
+    """Write poses as a path CSV (header x,y,z,phi,theta,sigma, full precision); returns the path."""
+    with open(path, "w") as f:
+        f.write("x,y,z,phi,theta,sigma\n")
+        for q in poses:
+            f.write(",".join(repr(float(v)) for v in q) + "\n")
+    return path
+
+
 def pose_steps(q) -> np.ndarray:
     """q[k+1] - q[k] with phi and sigma the short way round (as the verifier moves), (K - 1, 6)."""
     d = np.diff(np.asarray(q, dtype=float).reshape(-1, 6), axis=0)

@@ -9,18 +9,9 @@ import numpy as np
 import pytest
 
 import cablenav
-from conftest import ROBOT1, ROBOT1_NOPATH, assert_one_line_error, parse_json_line
+from conftest import ROBOT1, ROBOT1_NOPATH, assert_one_line_error, parse_json_line, write_path
 
-HEADER = "x,y,z,phi,theta,sigma"
 CERTIFY_KEYS = {"certified", "certified_min_margin", "certified_min_margin_name", "undecided_segments", "certify_time"}
-
-
-def write_path(path, poses):
-    with open(path, "w") as f:
-        f.write(HEADER + "\n")
-        for q in poses:
-            f.write(",".join(repr(float(v)) for v in q) + "\n")
-    return path
 
 
 def band_segment(problem):

@@ -10,7 +10,7 @@ import pytest
 
 import cablenav
 from cablenav import planning, plots
-from conftest import PROBLEMS, ROBOT1, ROBOT2_Q1_Q2, ROBOT2_Q2_Q3, assert_one_line_error
+from conftest import PROBLEMS, ROBOT1, ROBOT2_Q1_Q2, ROBOT2_Q2_Q3, assert_one_line_error, write_path
 
 FREE = PROBLEMS / "robot2_q2_q3_free.cfg"
 
@@ -19,14 +19,6 @@ def png_size(path):
     data = path.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n"
     return int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big"), len(data)
-
-
-def write_path(path, poses):
-    with open(path, "w") as f:
-        f.write("x,y,z,phi,theta,sigma\n")
-        for q in poses:
-            f.write(",".join(repr(float(v)) for v in q) + "\n")
-    return path
 
 
 @pytest.fixture(scope="module")

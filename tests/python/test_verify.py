@@ -7,7 +7,7 @@ import pytest
 
 import cablenav
 from cablenav import _core
-from conftest import ROBOT1, assert_one_line_error, parse_json_line
+from conftest import ROBOT1, assert_one_line_error, parse_json_line, write_path
 
 HEADER = "x,y,z,phi,theta,sigma"
 
@@ -33,14 +33,6 @@ VERIFY_FIELDS = {
     "motion_residual",
     "resolution",
 }
-
-
-def write_path(path, poses):
-    with open(path, "w") as f:
-        f.write(HEADER + "\n")
-        for q in poses:
-            f.write(",".join(repr(float(v)) for v in q) + "\n")
-    return path
 
 
 def test_straight_segment_qs_qg_is_infeasible(robot1):
