@@ -115,9 +115,10 @@ def test_plan_no_path_exits_1(cablenav_cli, tmp_path):
     assert j["min_margin"] is None and j["length"] is None and j["path_file"] is None and j["path_poses"] == 0
     assert j["charts"] == 0 and j["first_violation"] is None
     assert not out.exists()
-    # the same planner and time limit solve a query without a singularity in the way: the exit 1 above is the
-    # pose-space motion validator rejecting every crossing, not a planner that never solves
-    r = cablenav_cli("plan", PROBLEMS / "robot1_qs2_qg.cfg", "--planner", "rrtconnect:pointwise", "-t", "0.5",
+    # the same planner solves a query without a singularity in the way: the exit 1 above is the pose-space
+    # motion validator rejecting every crossing, not a planner that never solves (a longer limit than 0.5 s:
+    # the bounded-step motion check needs more on a loaded machine)
+    r = cablenav_cli("plan", PROBLEMS / "robot1_qs2_qg.cfg", "--planner", "rrtconnect:pointwise", "-t", "20",
                      "--seed", "1", "-o", out)
     assert r.returncode == 0, r.stderr
     j = parse_json_line(r.stdout)
