@@ -144,17 +144,34 @@ namespace cablenav::manifold
             r.firstViolationPose = curve.at(t);
             r.firstViolationIndex = index;
         };
+        // a limit was reached at t in the piece [t, t1]: invalid; a violation if a sample of the rest of the piece
+        // shows one (a margin walked towards its bound from above makes the steps shrink geometrically), else
+        // undecided
+        auto giveUp = [&](double t, double t1) {
+            for (int j = 1; j <= magic::motionProbeSamples; ++j)
+            {
+                const double tj = t + (t1 - t) * j / magic::motionProbeSamples;
+                model::computeFeasibility(*model_, curve.at(tj), d);
+                if (d.singular)
+                    return fail(tj, -1);
+                for (int k = 0; k < 24; ++k)
+                    if (!(d.margins[k] - required_[k] > 0))
+                        return fail(tj, k);
+            }
+            fail(t, -1);
+            r.undecided = true;
+        };
         while (!stack.empty())
         {
             const Piece p = stack.back();
             stack.pop_back();
             if (r.enclosures >= magic::motionCertifyEvaluations)
-                return fail(p.t0, -1);
+                return giveUp(p.t0, p.t1);
             ++r.enclosures;
             if (!certifier_->derivativeLowerBounds(curve, p.t0, p.t1, dlo))
             {
                 if (p.depth >= magic::motionCertifyDepth)
-                    return fail(p.t0, -1);
+                    return giveUp(p.t0, p.t1);
                 const double tm = 0.5 * p.t0 + 0.5 * p.t1;
                 stack.push_back({tm, p.t1, p.depth + 1});
                 stack.push_back({p.t0, tm, p.depth + 1});
@@ -165,7 +182,7 @@ namespace cablenav::manifold
             while (true)
             {
                 if (++samples > magic::motionCertifySamples)
-                    return fail(t, -1);
+                    return giveUp(t, p.t1);
                 model::computeFeasibility(*model_, curve.at(t), d);
                 if (d.singular)
                     return fail(t, -1);
@@ -185,7 +202,7 @@ namespace cablenav::manifold
                 {
                     // the bound of this piece is too loose for the margin left: narrower pieces from t on
                     if (p.depth >= magic::motionCertifyDepth)
-                        return fail(t, -1);
+                        return giveUp(t, p.t1);
                     const double tm = 0.5 * t + 0.5 * p.t1;
                     stack.push_back({tm, p.t1, p.depth + 1});
                     stack.push_back({t, tm, p.depth + 1});
@@ -198,7 +215,7 @@ namespace cablenav::manifold
     }
 
     template <class Segment>
-    SegmentCheck PoseMotionChecker::run(const Segment &segment, double length, bool scanAll,
+    SegmentCheck PoseMotionChecker::run(const Segment &segment, double length, bool scanAll, bool bounded,
                                         const model::PoseCurve &curve) const
     {
         SegmentCheck r;
@@ -251,13 +268,25 @@ namespace cablenav::manifold
                 break;
             t = std::min(1.0, t + dt);
         }
-        if (r.valid && certify_)
+        if (r.valid && bounded)
             boundedSteps(curve, r);
         return r;
     }
 
     SegmentCheck PoseMotionChecker::checkMotion(const Eigen::Ref<const Eigen::VectorXd> &y0,
                                                 const Eigen::Ref<const Eigen::VectorXd> &y1, bool scanAll) const
+    {
+        return motion(y0, y1, scanAll, certify_);
+    }
+
+    SegmentCheck PoseMotionChecker::screenMotion(const Eigen::Ref<const Eigen::VectorXd> &y0,
+                                                 const Eigen::Ref<const Eigen::VectorXd> &y1) const
+    {
+        return motion(y0, y1, false, false);
+    }
+
+    SegmentCheck PoseMotionChecker::motion(const Eigen::Ref<const Eigen::VectorXd> &y0,
+                                           const Eigen::Ref<const Eigen::VectorXd> &y1, bool scanAll, bool bounded) const
     {
         const unsigned int m = motion_.dimension();
         const Eigen::VectorXd dy = motion_.difference(y0, y1);  // the short way round
@@ -270,11 +299,11 @@ namespace cablenav::manifold
             dq = D * dy;
         };
         if (motion_.kind() == MotionMap::Kind::Sphere)
-            return run(segment, dy.cwiseAbs().maxCoeff(), scanAll, SphereCurve(motion_, y0.head(m), dy));
+            return run(segment, dy.cwiseAbs().maxCoeff(), scanAll, bounded, SphereCurve(motion_, y0.head(m), dy));
         // slices and free motions: q(y) is affine, q(t) = q(y0) + t · (dq/dy) dy
         motion_.jacobian(y0.head(m), D);
         const Pose dq = D * dy;
-        return run(segment, dy.cwiseAbs().maxCoeff(), scanAll, model::PoseSegment(motion_.pose(y0.head(m)), dq));
+        return run(segment, dy.cwiseAbs().maxCoeff(), scanAll, bounded, model::PoseSegment(motion_.pose(y0.head(m)), dq));
     }
 
     SegmentCheck PoseMotionChecker::checkPoses(const Pose &q0, const Pose &q1, bool scanAll) const
@@ -284,6 +313,6 @@ namespace cablenav::manifold
             q = q0 + t * dq01;
             dq = dq01;
         };
-        return run(segment, poseStepLength(dq01), scanAll, model::PoseSegment(q0, dq01));
+        return run(segment, poseStepLength(dq01), scanAll, certify_, model::PoseSegment(q0, dq01));
     }
 }  // namespace cablenav::manifold

@@ -12,13 +12,14 @@ namespace cablenav::manifold
     PoseSpaceMotionValidator::PoseSpaceMotionValidator(const ob::SpaceInformationPtr &si,
                                                        std::shared_ptr<const PoseMotionChecker> checker,
                                                        bool constrained)
-      : ob::MotionValidator(si), checker_(std::move(checker)), coordinates_(checker_->motion().dimension(), constrained)
+      : StagedMotionValidator(si), checker_(std::move(checker)), coordinates_(checker_->motion().dimension(), constrained)
     {
     }
 
-    SegmentCheck PoseSpaceMotionValidator::check(const Eigen::VectorXd &y1, const Eigen::VectorXd &y2) const
+    SegmentCheck PoseSpaceMotionValidator::check(const Eigen::VectorXd &y1, const Eigen::VectorXd &y2,
+                                                 bool screen) const
     {
-        SegmentCheck r = checker_->checkMotion(y1, y2);
+        SegmentCheck r = screen ? checker_->screenMotion(y1, y2) : checker_->checkMotion(y1, y2);
         if (collision_ && r.valid)
         {
             const auto c = checkCollisionMotion(*collision_, checker_->motion(), y1, y2);
@@ -42,6 +43,24 @@ namespace cablenav::manifold
         const bool ok = check(coordinates_(s1), coordinates_(s2)).valid;
         ok ? ++valid_ : ++invalid_;
         return ok;
+    }
+
+    bool PoseSpaceMotionValidator::screenMotion(const ob::State *s1, const ob::State *s2) const
+    {
+        return si_->isValid(s2) && check(coordinates_(s1), coordinates_(s2), true).valid;
+    }
+
+    StagedMotionValidator::Verdict PoseSpaceMotionValidator::checkVerdict(const ob::State *s1,
+                                                                          const ob::State *s2) const
+    {
+        if (!si_->isValid(s2))
+        {
+            ++invalid_;
+            return Verdict::Invalid;
+        }
+        const SegmentCheck r = check(coordinates_(s1), coordinates_(s2));
+        r.valid ? ++valid_ : ++invalid_;
+        return r.valid ? Verdict::Valid : r.undecided ? Verdict::Undecided : Verdict::Invalid;
     }
 
     bool PoseSpaceMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2,

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cablenav/manifold/LinearAlgebra.h"
+#include "cablenav/manifold/StagedMotionValidator.h"
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/spaces/constraint/AtlasChart.h>
@@ -43,12 +44,23 @@ namespace cablenav::planning
         }
     }  // namespace
 
+    /// what is known of the motion between two neighbouring charts; > 0: a graph edge of the search
+    enum EdgeState : signed char
+    {
+        undecidedEdge = -2,  ///< passed the screen, the whole check could not decide: not an edge, no evidence
+        invalidEdge = -1,    ///< shown invalid (or a frontier end)
+        uncheckedEdge = 0,
+        screenedEdge = 1,    ///< passed the validator's screen (StagedMotionValidator); confirmed when on a path
+        validEdge = 2        ///< passed the whole motion check
+    };
+
     /// one neighbour of a chart (overlapping balls): a graph edge once its motion is checked and valid
     struct Neighbour
     {
         int id;
         double cost;       ///< step cost of the edge, NaN until needed
-        signed char state; ///< 0: not checked yet, 1: motion valid (a graph edge), -1: invalid (or a frontier end)
+        signed char state; ///< EdgeState
+
     };
 
     struct ContinuationPlanner::Chart
@@ -70,7 +82,7 @@ namespace cablenav::planning
         Eigen::VectorXd xs;                ///< start, ambient
         std::vector<Eigen::VectorXd> goals;
         std::size_t chartsBefore = 0;
-        std::size_t checksBefore = 0;
+        std::size_t checksBefore = 0, confirmationsBefore = 0, refutedBefore = 0;
         int startChart = -1, goalChart = -1, goalIndex = -1;
         std::size_t expansions = 0, completions = 0;
         bool stopped = false;
@@ -78,6 +90,19 @@ namespace cablenav::planning
         std::vector<char> reached;
         std::vector<int> returns;
         std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>> open;
+
+        /// forget the search (not the goals, the start chart or the counters): it starts again from the start chart
+        void restart()
+        {
+            std::fill(g.begin(), g.end(), inf);
+            std::fill(key.begin(), key.end(), inf);
+            std::fill(reached.begin(), reached.end(), 0);
+            std::fill(returns.begin(), returns.end(), 0);
+            open = {};
+            goalChart = goalIndex = -1;
+            g[startChart] = 0;
+            reached[startChart] = 1;
+        }
 
         void grow(std::size_t n)
         {
@@ -119,6 +144,8 @@ namespace cablenav::planning
                                    &ContinuationPlanner::getMaxCharts, "1:1:10000000");
         declareParam<bool>("smoothing", this, &ContinuationPlanner::setSmoothing, &ContinuationPlanner::getSmoothing,
                            "0,1");
+        declareParam<bool>("lazy_confirmation", this, &ContinuationPlanner::setLazyConfirmation,
+                           &ContinuationPlanner::getLazyConfirmation, "0,1");
 
         // index -1 is the query point query_ (findChart)
         nn_.setDistanceFunction([this](const int &a, const int &b) {
@@ -292,6 +319,12 @@ namespace cablenav::planning
 
     bool ContinuationPlanner::motionValid(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const
     {
+        loadMotion(a, b);
+        return si_->checkMotion(stateA_, stateB_);
+    }
+
+    void ContinuationPlanner::loadMotion(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const
+    {
         if (stateA_ == nullptr)
             stateA_ = si_->allocState();
         if (stateB_ == nullptr)
@@ -301,7 +334,19 @@ namespace cablenav::planning
         bw_ += a;
         stateA_->as<ob::ConstrainedStateSpace::StateType>()->copy(a);
         stateB_->as<ob::ConstrainedStateSpace::StateType>()->copy(bw_);
-        return si_->checkMotion(stateA_, stateB_);
+    }
+
+    bool ContinuationPlanner::screenValid(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const
+    {
+        loadMotion(a, b);
+        return staged_->screenMotion(stateA_, stateB_);
+    }
+
+    manifold::StagedMotionValidator::Verdict ContinuationPlanner::verdict(const Eigen::VectorXd &a,
+                                                                          const Eigen::VectorXd &b) const
+    {
+        loadMotion(a, b);
+        return staged_->checkVerdict(stateA_, stateB_);
     }
 
     bool ContinuationPlanner::tangentBasis(const Eigen::VectorXd &x, Eigen::MatrixXd &basis) const
@@ -383,20 +428,56 @@ namespace cablenav::planning
         }
     }
 
+    void ContinuationPlanner::setEdgeState(int c, std::size_t slot, signed char state)
+    {
+        Neighbour &e = charts_[c]->nbrs[slot];
+        e.state = state;
+        for (Neighbour &back : charts_[e.id]->nbrs)
+            if (back.id == c)
+                back.state = state;
+    }
+
     bool ContinuationPlanner::edgeValid(int c, std::size_t slot)
     {
         Neighbour &e = charts_[c]->nbrs[slot];
-        if (e.state == 0)
+        if (e.state == uncheckedEdge)
         {
             ++edgeChecks_;
-            e.state = motionValid(charts_[c]->x, charts_[e.id]->x) ? 1 : -1;
-            for (Neighbour &back : charts_[e.id]->nbrs)
-                if (back.id == c)
-                    back.state = e.state;
-            if (e.state > 0)
+            const bool ok = staged_ ? screenValid(charts_[c]->x, charts_[e.id]->x)
+                                    : motionValid(charts_[c]->x, charts_[e.id]->x);
+            setEdgeState(c, slot, ok ? (staged_ ? screenedEdge : validEdge) : invalidEdge);
+            if (ok)
                 edgeCost(c, slot);  // graph edges always carry their cost (shortestPath)
         }
         return e.state > 0;
+    }
+
+    bool ContinuationPlanner::confirmPath(Search &s)
+    {
+        // the whole motion check on the screened edges of the chain the path will follow; a failed one leaves
+        // the graph, and the search starts again without it
+        const std::vector<int> chain = shortestPath(s.startChart, s.goalChart);
+        bool ok = true;
+        for (std::size_t i = 0; i + 1 < chain.size(); ++i)
+        {
+            auto &nbrs = charts_[chain[i]]->nbrs;
+            for (std::size_t slot = 0; slot < nbrs.size(); ++slot)
+            {
+                if (nbrs[slot].id != chain[i + 1] || nbrs[slot].state != screenedEdge)
+                    continue;
+                ++edgeConfirmations_;
+                const auto v = verdict(charts_[chain[i]]->x, charts_[chain[i + 1]]->x);
+                using V = manifold::StagedMotionValidator::Verdict;
+                setEdgeState(chain[i], slot, v == V::Valid ? validEdge : v == V::Undecided ? undecidedEdge : invalidEdge);
+                if (v != V::Valid)
+                {
+                    ++edgesRefuted_;
+                    ok = false;
+                }
+                break;
+            }
+        }
+        return ok;
     }
 
     double ContinuationPlanner::edgeCost(int c, std::size_t slot)
@@ -653,6 +734,8 @@ namespace cablenav::planning
 
         s.chartsBefore = charts_.size();
         s.checksBefore = edgeChecks_;
+        s.confirmationsBefore = edgeConfirmations_;
+        s.refutedBefore = edgesRefuted_;
         s.startChart = connectQueryState(s.xs);
         if (s.startChart < 0)
         {
@@ -877,7 +960,7 @@ namespace cablenav::planning
         std::vector<char> seen(charts_.size(), 0);
         std::vector<int> q{s.startChart};
         seen[s.startChart] = 1;
-        std::size_t open = 0, givenUp = 0, numeric = 0, unchecked = 0;
+        std::size_t open = 0, givenUp = 0, numeric = 0, unchecked = 0, undecided = 0;
         for (std::size_t i = 0; i < q.size(); ++i)
         {
             const Chart &c = *charts_[q[i]];
@@ -891,8 +974,10 @@ namespace cablenav::planning
                 if (o.numericFailure)
                     ++numeric;
                 const bool otherReached = e.id < static_cast<int>(s.reached.size()) && s.reached[e.id];
-                if (reached != otherReached && !c.frontier && !o.frontier && e.state == 0)
+                if (reached != otherReached && !c.frontier && !o.frontier && e.state == uncheckedEdge)
                     ++unchecked;
+                if (reached != otherReached && e.state == undecidedEdge)
+                    ++undecided;
                 if (!seen[e.id] && !o.frontier)
                 {
                     seen[e.id] = 1;
@@ -910,6 +995,8 @@ namespace cablenav::planning
             m << numeric << " valid chart centres without a tangent space; ";
         if (unchecked > 0)
             m << unchecked << " unchecked edges between reached and unreached charts; ";
+        if (undecided > 0)
+            m << undecided / 2 << " motions between reached and unreached charts the motion check could not decide; ";
         why = m.str();
         return why.empty();
     }
@@ -943,7 +1030,8 @@ namespace cablenav::planning
               << (t.bounds.empty() ? std::string("(not stated)") : t.bounds) << ", at " << resolutionText()
               << " and motion resolution " << valueOrNotStated(t.motionResolution, "")
               << ": the start's component is covered by " << reached << " reached charts, all closed ("
-              << charts_.size() << " charts in the atlas, " << edgeChecks_ - s.checksBefore << " edge checks)";
+              << charts_.size() << " charts in the atlas, " << edgeChecks_ - s.checksBefore << " edge checks, "
+              << edgesRefuted_ - s.refutedBefore << " edges of candidate paths refuted)";
         }
         message_ = m.str();
         OMPL_INFORM("%s: %s", getName().c_str(), message_.c_str());
@@ -989,7 +1077,9 @@ namespace cablenav::planning
         si_->freeState(st);
         std::ostringstream m;
         m << "goal reached: " << charts_.size() << " charts (" << charts_.size() - s.chartsBefore << " new), "
-          << s.expansions << " expansions, " << edgeChecks_ - s.checksBefore << " edge checks, " << chain.size()
+          << s.expansions << " expansions, " << edgeChecks_ - s.checksBefore << " edge checks ("
+          << edgeConfirmations_ - s.confirmationsBefore << " confirmed by the whole motion check, "
+          << edgesRefuted_ - s.refutedBefore << " refuted), " << chain.size()
           << " charts on the path";
         message_ = m.str();
         OMPL_INFORM("%s: %s", getName().c_str(), message_.c_str());
@@ -997,9 +1087,27 @@ namespace cablenav::planning
         return ob::PlannerStatus::EXACT_SOLUTION;
     }
 
+    void ContinuationPlanner::searchAndConfirm(Search &s, const ob::PlannerTerminationCondition &ptc)
+    {
+        while (true)
+        {
+            push(s, s.startChart, heuristic(s, s.startChart));  // A*: g + h with g = 0
+            // the search; when its queue runs dry, the charts it could not reach are connected or expanded
+            do
+                runSearch(s, ptc);
+            while (s.goalChart < 0 && !s.stopped && completeSearch(s, ptc));
+            if (s.goalChart < 0 || !staged_ || confirmPath(s))
+                return;
+            s.restart();  // an edge of the path failed the whole motion check: search again without it
+        }
+    }
+
     ob::PlannerStatus ContinuationPlanner::solve(const ob::PlannerTerminationCondition &ptc)
     {
         checkValidity();
+        staged_ = lazyConfirmation_ ? dynamic_cast<const manifold::StagedMotionValidator *>(
+                                          si_->getMotionValidator().get())
+                                    : nullptr;
         message_.clear();
         infeasible_ = false;
         Search s;
@@ -1007,14 +1115,11 @@ namespace cablenav::planning
         if (q != ob::PlannerStatus::UNKNOWN)
             return q;
         connectCoveredGoal(s);
+        // a goal answered by the graph of an earlier query: its screened edges are confirmed like a search's
+        if (s.goalChart >= 0 && staged_ && !confirmPath(s))
+            s.restart();
         if (s.goalChart < 0)
-        {
-            push(s, s.startChart, heuristic(s, s.startChart));  // A*: g + h with g = 0
-            // the search; when its queue runs dry, the charts it could not reach are connected or expanded
-            do
-                runSearch(s, ptc);
-            while (s.goalChart < 0 && !s.stopped && completeSearch(s, ptc));
-        }
+            searchAndConfirm(s, ptc);
         if (s.goalChart < 0)
             return reportNoPath(s);
         return extractPath(s);

@@ -105,6 +105,8 @@ namespace cablenav::problem
                   "chart limit (reaching it is a TIMEOUT, never \"Infeasible\")"}},
                 {{"continuation", "smoothing", T::Boolean, "true", "true, false",
                   "shortcut the path while every motion stays valid"}},
+                {{"continuation", "lazy_confirmation", T::Boolean, "true", "true, false",
+                  "screen edges by the sampled motion check, run the bounded-step stage on the path's edges only"}},
             };
             return t;
         }

@@ -381,3 +381,4 @@ TEST(PoseMotionChecker, PlannersAtCoarseResolutionReturnNoRefutablePath)
         }
     }
 }
+

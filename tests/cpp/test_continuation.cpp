@@ -14,6 +14,7 @@
 #include <ompl/util/Console.h>
 
 #include "TestUtil.h"
+#include "cablenav/manifold/StagedMotionValidator.h"
 #include "cablenav/planning/ContinuationPlanner.h"
 #include "cablenav/problem/Planning.h"
 
@@ -466,5 +467,91 @@ TEST(PaperClearance, InfeasibleOnlyBecauseOfTheClearance)
         problem::PlanningContext ctx(pb, "atlas-astar");
         const auto r = problem::solve(ctx, 120);
         EXPECT_TRUE(r.verified) << r.status << ": " << r.message;
+    }
+}
+
+namespace
+{
+    /// a staged validator whose screen passes every motion to a valid state (the weakest screen the contract
+    /// allows: screen false ⇒ whole check false); its whole check is the context's own validator
+    class OptimisticScreen : public manifold::StagedMotionValidator
+    {
+    public:
+        OptimisticScreen(const ompl::base::SpaceInformationPtr &si, ompl::base::MotionValidatorPtr real)
+          : manifold::StagedMotionValidator(si), real_(std::move(real)),
+            staged_(dynamic_cast<const manifold::StagedMotionValidator *>(real_.get()))
+        {
+        }
+        bool checkMotion(const ompl::base::State *a, const ompl::base::State *b) const override
+        {
+            ++whole;
+            return real_->checkMotion(a, b);
+        }
+        bool checkMotion(const ompl::base::State *a, const ompl::base::State *b,
+                         std::pair<ompl::base::State *, double> &last) const override
+        {
+            ++whole;
+            return real_->checkMotion(a, b, last);
+        }
+        bool screenMotion(const ompl::base::State *, const ompl::base::State *b) const override
+        {
+            return si_->isValid(b);
+        }
+        Verdict checkVerdict(const ompl::base::State *a, const ompl::base::State *b) const override
+        {
+            ++whole;
+            return staged_->checkVerdict(a, b);
+        }
+        mutable std::size_t whole = 0;
+
+    private:
+        ompl::base::MotionValidatorPtr real_;
+        const manifold::StagedMotionValidator *staged_;
+    };
+
+    struct LazyRun
+    {
+        problem::PlanResult result;
+        std::size_t confirmations = 0, refuted = 0, invalidSegments = 0, segments = 0;
+    };
+
+    LazyRun planWithOptimisticScreen(const std::string &name, const std::string &spec)
+    {
+        ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+        problem::seedRandom(7);
+        problem::PlanningContext ctx(test::loadPaperProblem(name), spec, {{"precheck", "false"}, {"max_charts", "20000"}});
+        const auto si = ctx.spaceInformation();
+        const auto real = si->getMotionValidator();
+        EXPECT_NE(dynamic_cast<const manifold::StagedMotionValidator *>(real.get()), nullptr);
+        si->setMotionValidator(std::make_shared<OptimisticScreen>(si, real));
+        LazyRun run;
+        run.result = problem::solve(ctx, 300.0);
+        run.confirmations = ctx.continuation()->edgeConfirmations();
+        run.refuted = ctx.continuation()->edgesRefuted();
+        // every motion of the returned path, checked again by the context's own validator
+        if (run.result.solved)
+        {
+            const auto &geo = *ctx.setup()->getProblemDefinition()->getSolutionPath()->as<ompl::geometric::PathGeometric>();
+            for (std::size_t i = 0; i + 1 < geo.getStateCount(); ++i, ++run.segments)
+                if (!real->checkMotion(geo.getState(i), geo.getState(i + 1)))
+                    ++run.invalidSegments;
+        }
+        return run;
+    }
+}  // namespace
+
+TEST(ContinuationLazyConfirmation, PathsAreMadeOfWholeCheckedMotionsWhateverTheScreenLetsThrough)
+{
+    // with a screen that passes everything, the search relaxes every neighbour pair; only the whole check on the
+    // path's edges (and the re-search without the refuted ones) keeps the path valid
+    for (const std::string spec : {"atlas-astar", "atlas-gbf"})
+    {
+        const LazyRun run = planWithOptimisticScreen("robot1_qs_qg", spec);
+        EXPECT_TRUE(run.result.solved) << spec << ": " << run.result.status << ": " << run.result.message;
+        EXPECT_TRUE(run.result.verified) << spec;
+        EXPECT_GT(run.segments, 0u);
+        EXPECT_EQ(run.invalidSegments, 0u) << spec << ": motions of the returned path fail the whole check";
+        EXPECT_GT(run.refuted, 0u) << spec << ": the screen let no invalid edge through; the test is void";
+        EXPECT_LE(run.refuted, run.confirmations);
     }
 }

@@ -29,6 +29,8 @@ namespace cablenav::manifold
         constexpr int motionCertifyDepth = 20;
         /// a step shorter than this fraction of its piece asks for a narrower piece (a tighter derivative bound)
         constexpr double motionCertifyMinStepFraction = 1.0 / 256;
+        /// samples of the rest of a piece taken when the bounded-step stage gives up there (a violation or not)
+        constexpr int motionProbeSamples = 64;
         /// relative slack on the double samples of the bounded-step stage (far above their rounding error)
         constexpr double motionSampleSlack = 1e-9;
     }  // namespace magic
@@ -50,6 +52,9 @@ namespace cablenav::manifold
                                       ///< asked to scan the whole segment)
         bool certified = false;       ///< bounded-step stage passed: every point above the required margins
         std::size_t enclosures = 0;   ///< derivative enclosures spent by the bounded-step stage
+        /// the bounded-step stage reached its limits (enclosures, samples, depth) and no sample of the motion
+        /// showed a violation: invalid for planning, but not evidence that the motion is infeasible
+        bool undecided = false;
 
         /// \brief Combine with the check of the next segment of a path.
         void append(const SegmentCheck &next);
@@ -67,7 +72,8 @@ namespace cablenav::manifold
     /// encloses dμ_k/dt over all of T; from a sample t with margins μ_k(t) above the required c_k, no margin
     /// can reach c_k before t + min_k (μ_k(t) − c_k) / max(0, −min dμ_k/dt(T)). Steps too short for their
     /// piece bisect it (tighter bounds); a failed interval solve (J possibly singular in T) bisects too; the
-    /// limits reached mean invalid. So no band can be jumped at any resolution: the resolution only sets how
+    /// limits reached mean invalid (SegmentCheck::undecided unless a sample of the rest of the piece shows a
+    /// violation). So no band can be jumped at any resolution: the resolution only sets how
     /// fast the pre-filter rejects. The samples are double evaluations of the closed form, required above
     /// c_k by a relative slack of motionSampleSlack (their rounding error is orders of magnitude smaller); the
     /// proof without that caveat is model::certifyPath.
@@ -117,6 +123,12 @@ namespace cablenav::manifold
         SegmentCheck checkMotion(const Eigen::Ref<const Eigen::VectorXd> &y0, const Eigen::Ref<const Eigen::VectorXd> &y1,
                                  bool scanAll = false) const;
 
+        /// \brief The sampled stage of checkMotion() alone, whatever certify() says: a motion it rejects is rejected
+        /// by checkMotion() too (same samples); one it accepts may still fail the bounded-step stage. The
+        /// continuation planner screens graph edges with it and runs checkMotion() on the edges of a path.
+        SegmentCheck screenMotion(const Eigen::Ref<const Eigen::VectorXd> &y0,
+                                  const Eigen::Ref<const Eigen::VectorXd> &y1) const;
+
         /// \brief Check the straight pose segment q0 → q1 (φ, σ the shorter way round).
         SegmentCheck checkPoses(const Pose &q0, const Pose &q1, bool scanAll = false) const;
 
@@ -131,7 +143,10 @@ namespace cablenav::manifold
         void boundedSteps(const model::PoseCurve &curve, SegmentCheck &r) const;
 
         template <class Segment>
-        SegmentCheck run(const Segment &segment, double length, bool scanAll, const model::PoseCurve &curve) const;
+        SegmentCheck run(const Segment &segment, double length, bool scanAll, bool bounded,
+                         const model::PoseCurve &curve) const;
+        SegmentCheck motion(const Eigen::Ref<const Eigen::VectorXd> &y0, const Eigen::Ref<const Eigen::VectorXd> &y1,
+                            bool scanAll, bool bounded) const;
 
         std::shared_ptr<const model::HexapodModel> model_;
         MotionMap motion_;

@@ -13,6 +13,7 @@
 #include <ompl/base/spaces/constraint/AtlasStateSpace.h>
 #include <ompl/datastructures/NearestNeighborsGNAT.h>
 
+#include "cablenav/manifold/StagedMotionValidator.h"
 #include "cablenav/planning/Polytope.h"
 
 namespace cablenav::planning
@@ -47,7 +48,11 @@ namespace cablenav::planning
     ///
     /// Graph edges join neighbouring charts (overlapping balls) whose centre motion si->checkMotion() accepts
     /// (cablenav installs the pose-space motion validator there). Edges are validated lazily, when the search
-    /// first relaxes them, and the result is cached. Children whose centre is invalid (si->isValid: off M⁺, out
+    /// first relaxes them, and the result is cached. With a manifold::StagedMotionValidator (cablenav's), the
+    /// search relaxes edges that pass its screen, and the whole check runs on the edges of the path found; an
+    /// edge that fails it leaves the graph and the search starts again (a lazy roadmap search): a returned path
+    /// is made of motions that passed the whole check, and an edge the whole check could not decide
+    /// (Verdict::Undecided) blocks a proof of "no path". Children whose centre is invalid (si->isValid: off M⁺, out
     /// of bounds, infeasible) become frontier charts: they bound their neighbours' polytopes and are never
     /// expanded. Every chart with a valid centre is expanded before "no path" is claimed, whether or not the
     /// motion from its parent was valid (a failed straight motion proves nothing about the region).
@@ -117,6 +122,16 @@ namespace cablenav::planning
         {
             return smoothing_;
         }
+        /// \brief Screen edges during the search and run the whole motion check only on the path's edges (default
+        /// true; used only with a manifold::StagedMotionValidator). false: the whole check on every relaxed edge.
+        void setLazyConfirmation(bool lazy)
+        {
+            lazyConfirmation_ = lazy;
+        }
+        bool getLazyConfirmation() const
+        {
+            return lazyConfirmation_;
+        }
         void setPeriodicCoordinates(std::vector<int> coords);
         void setCostFunction(CostFunction c)
         {
@@ -151,6 +166,15 @@ namespace cablenav::planning
         std::size_t edgeChecks() const
         {
             return edgeChecks_;
+        }
+        /// \brief Whole motion checks run on screened edges of paths (StagedMotionValidator), and how many failed.
+        std::size_t edgeConfirmations() const
+        {
+            return edgeConfirmations_;
+        }
+        std::size_t edgesRefuted() const
+        {
+            return edgesRefuted_;
         }
 
         /// \brief Why the last solve ended ("goal reached", "no path at resolution r = ..., N charts", ...).
@@ -199,7 +223,12 @@ namespace cablenav::planning
         bool psi(const Chart &c, const Eigen::VectorXd &s);
         bool isOpen(int i) const;
         bool edgeValid(int c, std::size_t slot);
+        void setEdgeState(int c, std::size_t slot, signed char state);
+        bool confirmPath(Search &s);
+        void loadMotion(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
         bool motionValid(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
+        bool screenValid(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
+        manifold::StagedMotionValidator::Verdict verdict(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
         bool stateValid(const Eigen::VectorXd &x) const;
         bool tangentBasis(const Eigen::VectorXd &x, Eigen::MatrixXd &basis) const;
         double cost(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
@@ -222,6 +251,7 @@ namespace cablenav::planning
         bool limitHit(Search &s, const ompl::base::PlannerTerminationCondition &ptc);
         void connectCoveredGoal(Search &s);
         void runSearch(Search &s, const ompl::base::PlannerTerminationCondition &ptc);
+        void searchAndConfirm(Search &s, const ompl::base::PlannerTerminationCondition &ptc);
         bool completeSearch(Search &s, const ompl::base::PlannerTerminationCondition &ptc);
         bool checkAllClosed(const Search &s, std::string &why) const;
         ompl::base::PlannerStatus reportNoPath(Search &s);
@@ -242,7 +272,9 @@ namespace cablenav::planning
         std::string message_;
         bool infeasible_ = false;
         ProofTerms proofTerms_;
-        std::size_t edgeChecks_ = 0;
+        std::size_t edgeChecks_ = 0, edgeConfirmations_ = 0, edgesRefuted_ = 0;
+        bool lazyConfirmation_ = true;
+        const manifold::StagedMotionValidator *staged_ = nullptr;
 
         std::vector<std::unique_ptr<Chart>> charts_;
         ompl::NearestNeighborsGNAT<int> nn_;
