@@ -132,6 +132,12 @@ namespace cablenav::planning
         {
             return lazyConfirmation_;
         }
+        /// \brief ψ's Newton step by block elimination when the Jacobian is [A | D] with D diagonal (the reduced
+        /// formulation; default true); false: always the LU of the whole system (the same step, for tests).
+        void setBlockElimination(bool b)
+        {
+            blockElimination_ = b;
+        }
         void setPeriodicCoordinates(std::vector<int> coords);
         void setCostFunction(CostFunction c)
         {
@@ -221,6 +227,7 @@ namespace cablenav::planning
         void clipWithNeighbours(int j);
         bool expandOne(int i, int &child);
         bool psi(const Chart &c, const Eigen::VectorXd &s);
+        bool blockStep(const Chart &c);
         bool isOpen(int i) const;
         bool edgeValid(int c, std::size_t slot);
         void setEdgeState(int c, std::size_t slot, signed char state);
@@ -274,6 +281,7 @@ namespace cablenav::planning
         ProofTerms proofTerms_;
         std::size_t edgeChecks_ = 0, edgeConfirmations_ = 0, edgesRefuted_ = 0;
         bool lazyConfirmation_ = true;
+        bool blockElimination_ = true;
         const manifold::StagedMotionValidator *staged_ = nullptr;
 
         std::vector<std::unique_ptr<Chart>> charts_;
@@ -284,7 +292,7 @@ namespace cablenav::planning
 
         // workspaces (no heap allocation in the inner loops)
         mutable ompl::base::State *stateA_ = nullptr, *stateB_ = nullptr;
-        mutable Eigen::VectorXd query_, dw_, bw_;  ///< nn query point; difference workspaces
+        mutable Eigen::VectorXd query_, dw_, bw_, distWork_;  ///< nn query point; difference workspaces
         std::vector<int> near_;
         // (not ColPivHouseholderQR<MatrixXd> / PartialPivLU<MatrixXd>: libompl.so exports its own Eigen 3.3
         // instances of those, whose layout differs from Eigen 3.4's; these types are not among its symbols)
@@ -295,5 +303,9 @@ namespace cablenav::planning
         mutable Eigen::MatrixXd Jc_, Q_;
         mutable Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
         Eigen::PartialPivLU<RowMatrix> lu_;
+        Eigen::MatrixXd W_;        ///< blockStep: D⁻¹ Φ_w
+        RowMatrix S_;              ///< blockStep: the k × k Schur complement
+        Eigen::VectorXd Fd_, sr_, dy_;
+        Eigen::PartialPivLU<RowMatrix> luSmall_;
     };
 }  // namespace cablenav::planning
