@@ -704,11 +704,16 @@ namespace cablenav::planning
             return path;
         std::vector<Eigen::VectorXd> out{path.front()};
         std::size_t i = 0;
+        // with a staged validator the searches below use its screen, and only the shortcut chosen gets the whole
+        // check (halved towards i + 1 while it fails; i → i + 1 is an edge of the path, whole-checked already)
+        auto usable = [&](std::size_t a, std::size_t b) {
+            return staged_ ? screenValid(path[a], path[b]) : motionValid(path[a], path[b]);
+        };
         while (i + 1 < path.size())
         {
             // galloping search for the farthest point reachable by one valid motion
             std::size_t good = i + 1, step = 2;
-            while (i + step < path.size() && motionValid(path[i], path[i + step]))
+            while (i + step < path.size() && usable(i, i + step))
             {
                 good = i + step;
                 step *= 2;
@@ -718,11 +723,13 @@ namespace cablenav::planning
             while (hi > lo + 1)
             {
                 const std::size_t mid = (lo + hi) / 2;
-                if (motionValid(path[i], path[mid]))
+                if (usable(i, mid))
                     lo = mid;
                 else
                     hi = mid;
             }
+            while (staged_ && lo > i + 1 && !motionValid(path[i], path[lo]))
+                lo = i + (lo - i) / 2;
             out.push_back(path[lo]);
             i = lo;
         }
