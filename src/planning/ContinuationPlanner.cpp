@@ -170,12 +170,6 @@ namespace cablenav::planning
         Q_.resize(n_, n_);
         qr_ = Eigen::HouseholderQR<Eigen::MatrixXd>(n_, co);
         lu_ = Eigen::PartialPivLU<RowMatrix>(n_);
-        W_.resize(co, k_);
-        S_.resize(k_, k_);
-        Fd_.resize(co);
-        sr_.resize(k_);
-        dy_.resize(k_);
-        luSmall_ = Eigen::PartialPivLU<RowMatrix>(k_);
     }
 
     ContinuationPlanner::~ContinuationPlanner()
@@ -577,56 +571,16 @@ namespace cablenav::planning
             if (F_.norm() <= tol)
                 return true;
             con->jacobian(x_, J_);
-            g_ = -s;
-            g_.noalias() += c.phi.transpose() * (x_ - c.x);
-            if (blockElimination_ && blockStep(c))
-                continue;
             A_.topRows(co) = J_;
             A_.bottomRows(k_) = c.phi.transpose();
             rhs_.head(co) = F_;
+            g_ = -s;
+            g_.noalias() += c.phi.transpose() * (x_ - c.x);
             rhs_.tail(k_) = g_;
             lu_.compute(A_);
             x_ -= lu_.solve(rhs_);
         }
         return false;
-    }
-
-    bool ContinuationPlanner::blockStep(const Chart &c)
-    {
-        // The Newton step of ψ solves [J; Φᵀ] Δ = [F; g]. When J = [A | D] with D diagonal and well away from
-        // singular (the reduced formulation: one barrier variable per equation, D_kk = K_k m_k), eliminating the
-        // barrier part leaves a k × k system: Δ_w = D⁻¹ (F − A Δ_y), (Φ_yᵀ − Φ_wᵀ D⁻¹ A) Δ_y = g − Φ_wᵀ D⁻¹ F.
-        // The same step as the full LU, at O(n k²) instead of O(n³); false (use the LU) for any other structure.
-        const unsigned int co = n_ - k_;
-        double dmax = 0;
-        for (unsigned int i = 0; i < co; ++i)
-        {
-            const auto row = J_.row(i);
-            for (unsigned int j = 0; j < co; ++j)
-                if (j != i && row[k_ + j] != 0.0)
-                    return false;
-            dmax = std::max(dmax, std::abs(row[k_ + i]));
-        }
-        for (unsigned int i = 0; i < co; ++i)
-        {
-            const double di = J_(i, k_ + i);
-            if (!(std::abs(di) > 1e-8 * dmax))
-                return false;
-            W_.row(i) = c.phi.row(k_ + i) / di;   // D⁻¹ Φ_w
-            Fd_[i] = F_[i] / di;                 // D⁻¹ F
-        }
-        S_ = c.phi.topRows(k_).transpose();
-        S_.noalias() -= W_.transpose() * J_.leftCols(k_);
-        sr_ = g_;
-        sr_.noalias() -= c.phi.bottomRows(co).transpose() * Fd_;
-        luSmall_.compute(S_);
-        dy_ = luSmall_.solve(sr_);
-        if (!dy_.allFinite() || !(std::abs(luSmall_.determinant()) > 1e-12))
-            return false;
-        x_.head(k_) -= dy_;
-        for (unsigned int i = 0; i < co; ++i)
-            x_[k_ + i] -= Fd_[i] - J_.row(i).head(k_).dot(dy_) / J_(i, k_ + i);
-        return true;
     }
 
     bool ContinuationPlanner::inChart(int ci, const Eigen::VectorXd &x) const

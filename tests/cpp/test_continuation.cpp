@@ -555,28 +555,3 @@ TEST(ContinuationLazyConfirmation, PathsAreMadeOfWholeCheckedMotionsWhateverTheS
         EXPECT_LE(run.refuted, run.confirmations);
     }
 }
-
-TEST(ContinuationBlockStep, SameChartsAsTheLUOfTheWholeSystem)
-{
-    // ψ's Newton step by block elimination (reduced formulation: J = [A | D], D diagonal) is the LU's step: the
-    // first charts of the atlas agree; a wrong elimination would not converge, or converge elsewhere
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    std::vector<Eigen::VectorXd> centres[2];
-    for (int block = 0; block < 2; ++block)
-    {
-        problem::PlanningContext ctx(test::loadPaperProblem("robot1_qs_qg"), "atlas-gbf",
-                                     {{"precheck", "false"}, {"max_charts", "120"}});
-        auto planner = std::dynamic_pointer_cast<ContinuationPlanner>(ctx.setup()->getPlanner());
-        ASSERT_TRUE(planner);
-        planner->setBlockElimination(block == 1);
-        problem::solve(ctx, 60.0);
-        for (std::size_t i = 0; i < planner->chartCount(); ++i)
-            centres[block].push_back(planner->chartInfo(i).centre);
-    }
-    ASSERT_GE(centres[0].size(), 100u);
-    ASSERT_EQ(centres[0].size(), centres[1].size());
-    double worst = 0;
-    for (std::size_t i = 0; i < centres[0].size(); ++i)
-        worst = std::max(worst, (centres[0][i] - centres[1][i]).cwiseAbs().maxCoeff());
-    EXPECT_LT(worst, 1e-7) << "chart centres differ between the two Newton steps";
-}

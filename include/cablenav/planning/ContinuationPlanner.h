@@ -132,12 +132,6 @@ namespace cablenav::planning
         {
             return lazyConfirmation_;
         }
-        /// \brief ψ's Newton step by block elimination when the Jacobian is [A | D] with D diagonal (the reduced
-        /// formulation; default true); false: always the LU of the whole system (the same step, for tests).
-        void setBlockElimination(bool b)
-        {
-            blockElimination_ = b;
-        }
         void setPeriodicCoordinates(std::vector<int> coords);
         void setCostFunction(CostFunction c)
         {
@@ -227,7 +221,6 @@ namespace cablenav::planning
         void clipWithNeighbours(int j);
         bool expandOne(int i, int &child);
         bool psi(const Chart &c, const Eigen::VectorXd &s);
-        bool blockStep(const Chart &c);
         bool isOpen(int i) const;
         bool edgeValid(int c, std::size_t slot);
         void setEdgeState(int c, std::size_t slot, signed char state);
@@ -281,7 +274,6 @@ namespace cablenav::planning
         ProofTerms proofTerms_;
         std::size_t edgeChecks_ = 0, edgeConfirmations_ = 0, edgesRefuted_ = 0;
         bool lazyConfirmation_ = true;
-        bool blockElimination_ = true;
         const manifold::StagedMotionValidator *staged_ = nullptr;
 
         std::vector<std::unique_ptr<Chart>> charts_;
@@ -303,9 +295,5 @@ namespace cablenav::planning
         mutable Eigen::MatrixXd Jc_, Q_;
         mutable Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
         Eigen::PartialPivLU<RowMatrix> lu_;
-        Eigen::MatrixXd W_;        ///< blockStep: D⁻¹ Φ_w
-        RowMatrix S_;              ///< blockStep: the k × k Schur complement
-        Eigen::VectorXd Fd_, sr_, dy_;
-        Eigen::PartialPivLU<RowMatrix> luSmall_;
     };
 }  // namespace cablenav::planning
