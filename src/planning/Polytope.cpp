@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -35,6 +35,53 @@ namespace cablenav::planning
             }
             return static_cast<std::size_t>(std::llround(c));
         }
+
+        /// smallest c with 2^c >= n (n >= 1)
+        unsigned int sizeClass(std::size_t n)
+        {
+            unsigned int c = 0;
+            while ((std::size_t(1) << c) < n)
+                ++c;
+            return c;
+        }
+
+        /// a rank test of a fixed number of rows, kept so that it allocates only once
+        struct RankWork
+        {
+            Eigen::MatrixXd m;
+            Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
+        };
+
+        /// the workspaces of clip(), shared by the polytopes of a thread (clip() is not re-entrant)
+        struct Scratch
+        {
+            std::vector<std::uint32_t> outside, onPlane, face, heavy, on, common;
+            std::vector<std::pair<std::uint32_t, std::uint32_t>> crossing;  ///< (inside, outside)
+            std::vector<std::pair<std::uint64_t, std::uint32_t>> packed;    ///< (packed key, owner)
+            std::vector<int> keyBuf, key, test;  ///< linkNewFace: the (k-2)-keys, flat (unpackable case)
+            std::vector<std::uint32_t> keyOwner, keyOrder, group;
+            std::vector<std::size_t> comb;
+            std::vector<std::unique_ptr<RankWork>> rank;  ///< by number of rows
+        };
+
+        Scratch &scratch()
+        {
+            thread_local Scratch s;
+            return s;
+        }
+
+        template <class T>
+        std::size_t bytesOf(const std::vector<T> &v)
+        {
+            return v.capacity() * sizeof(T);
+        }
+
+        template <class T>
+        void shrink(std::vector<T> &v)
+        {
+            if (v.capacity() != v.size())
+                v.shrink_to_fit();
+        }
     }  // namespace
 
     Polytope::Polytope(unsigned int k, double halfWidth, double relativeTolerance) : k_(k)
@@ -47,42 +94,51 @@ namespace cablenav::planning
             throw std::invalid_argument("Polytope: relativeTolerance must be >= 0");
         tol_ = relativeTolerance * halfWidth;
         a_ = Eigen::VectorXd::Zero(k);
+        std::fill(std::begin(freeBlocks_), std::end(freeBlocks_), noBlock);
+        // a simple vertex has k tight constraints and k neighbours: room for one more of each
+        minTightClass_ = sizeClass(k + 1);
+        minNbrsClass_ = sizeClass(k + 1);
 
         // box faces: halfspace 2i is s_i <= h (id -(2i+1)), 2i+1 is -s_i <= h (id -(2i+2))
+        normals_.assign(2 * std::size_t(k) * k, 0.0);
         for (unsigned int i = 0; i < k; ++i)
         {
             for (int sign : {1, -1})
             {
-                Eigen::VectorXd n = Eigen::VectorXd::Zero(k);
-                n[i] = sign;
-                normals_.push_back(n);
+                normals_[offsets_.size() * k + i] = sign;
                 offsets_.push_back(halfWidth);
-                ids_.push_back(-static_cast<int>(normals_.size()));
+                ids_.push_back(-static_cast<int>(offsets_.size()));
             }
         }
 
         // corners: bit i of c set <=> s_i = +h; neighbours differ in one bit
         const std::size_t n = std::size_t(1) << k;
-        vertices_.resize(n);
+        slots_.resize(n);
+        coords_.resize(n * k);
+        pool_.reserve(n * ((std::size_t(1) << minTightClass_) + (std::size_t(1) << minNbrsClass_)));
         alive_.reserve(n);
         for (std::size_t c = 0; c < n; ++c)
         {
-            Vertex &v = vertices_[c];
-            v.x.resize(k);
+            Slot &v = slots_[c];
+            v.tight = allocateBlock(minTightClass_);
+            v.tightClass = static_cast<std::uint8_t>(minTightClass_);
+            v.nbrs = allocateBlock(minNbrsClass_);
+            v.nbrsClass = static_cast<std::uint8_t>(minNbrsClass_);
+            double *x = coords(c);
+            std::uint32_t *t = tightOf(v), *nb = nbrsOf(v);
             for (unsigned int i = 0; i < k; ++i)
             {
                 const bool up = (c >> i) & 1U;
-                v.x[i] = up ? halfWidth : -halfWidth;
-                v.tight.push_back(static_cast<int>(2 * i + (up ? 0 : 1)));
-                v.nbrs.push_back(c ^ (std::size_t(1) << i));
+                x[i] = up ? halfWidth : -halfWidth;
+                t[i] = 2 * i + (up ? 0 : 1);
+                nb[i] = static_cast<std::uint32_t>(c ^ (std::size_t(1) << i));
             }
-            for (int h : v.tight)
-                v.tightIds.push_back(ids_[h]);
-            std::sort(v.tightIds.begin(), v.tightIds.end());
-            v.norm = v.x.norm();
+            v.numTight = k;
+            v.numNbrs = k;
+            v.norm = Eigen::Map<const Eigen::VectorXd>(x, k).norm();
             v.alive = true;
-            v.alivePos = alive_.size();
-            alive_.push_back(c);
+            v.alivePos = static_cast<std::uint32_t>(alive_.size());
+            alive_.push_back(static_cast<std::uint32_t>(c));
             pushHeap(c);
         }
     }
@@ -109,59 +165,72 @@ namespace cablenav::planning
 
     std::vector<std::size_t> Polytope::vertexIds() const
     {
-        return alive_;
+        return std::vector<std::size_t>(alive_.begin(), alive_.end());
     }
 
     bool Polytope::isVertex(std::size_t id) const
     {
-        return id < vertices_.size() && vertices_[id].alive;
+        return id < slots_.size() && slots_[id].alive;
     }
 
-    const Polytope::Vertex &Polytope::live(std::size_t id) const
+    const Polytope::Slot &Polytope::live(std::size_t id) const
     {
         if (!isVertex(id))
             throw std::out_of_range("Polytope: not a live vertex id");
-        return vertices_[id];
+        return slots_[id];
     }
 
-    const Eigen::VectorXd &Polytope::vertex(std::size_t id) const
+    Eigen::Map<const Eigen::VectorXd> Polytope::vertex(std::size_t id) const
     {
-        return live(id).x;
+        live(id);
+        return Eigen::Map<const Eigen::VectorXd>(coords(id), k_);
     }
 
-    const std::vector<int> &Polytope::tightSet(std::size_t id) const
+    std::vector<int> Polytope::tightSet(std::size_t id) const
     {
-        return live(id).tightIds;
+        const Slot &s = live(id);
+        const std::uint32_t *t = tightOf(s);
+        std::vector<int> out(s.numTight);
+        for (std::size_t i = 0; i < s.numTight; ++i)
+            out[i] = ids_[t[i]];
+        std::sort(out.begin(), out.end());
+        return out;
     }
 
-    const std::vector<int> &Polytope::tightHalfspaces(std::size_t id) const
+    std::vector<int> Polytope::tightHalfspaces(std::size_t id) const
     {
-        return live(id).tight;
+        const Slot &s = live(id);
+        const std::uint32_t *t = tightOf(s);
+        return std::vector<int>(t, t + s.numTight);
     }
 
-    const std::vector<std::size_t> &Polytope::neighbours(std::size_t id) const
+    std::vector<std::size_t> Polytope::neighbours(std::size_t id) const
     {
-        return live(id).nbrs;
+        const Slot &s = live(id);
+        const std::uint32_t *nb = nbrsOf(s);
+        return std::vector<std::size_t>(nb, nb + s.numNbrs);
     }
 
     bool Polytope::contains(const Eigen::Ref<const Eigen::VectorXd> &s, double tol) const
     {
         if (s.size() != static_cast<Eigen::Index>(k_))
             throw std::invalid_argument("Polytope::contains: wrong dimension");
-        for (std::size_t i = 0; i < normals_.size(); ++i)
-            if (normals_[i].dot(s) - offsets_[i] > tol)
+        for (std::size_t i = 0; i < offsets_.size(); ++i)
+            if (Eigen::Map<const Eigen::VectorXd>(normals_.data() + i * k_, k_).dot(s) - offsets_[i] > tol)
                 return false;
         return true;
     }
 
     std::size_t Polytope::numHalfspaces() const
     {
-        return normals_.size();
+        return offsets_.size();
     }
 
-    const Eigen::VectorXd &Polytope::halfspaceNormal(std::size_t i) const
+    Eigen::Map<const Eigen::VectorXd> Polytope::halfspaceNormal(std::size_t i) const
     {
-        return normals_.at(i);
+        if (i >= offsets_.size())
+            throw std::out_of_range("Polytope::halfspaceNormal: no such halfspace");
+        return Eigen::Map<const Eigen::VectorXd>(normals_.data() + i * k_, k_);
     }
 
     double Polytope::halfspaceOffset(std::size_t i) const
@@ -182,7 +251,7 @@ namespace cablenav::planning
     void Polytope::markUsed(std::size_t id)
     {
         live(id);
-        vertices_[id].used = true;
+        slots_[id].used = true;
     }
 
     bool Polytope::isUsed(std::size_t id) const
@@ -195,7 +264,7 @@ namespace cablenav::planning
         while (!heap_.empty())
         {
             const HeapEntry top = heap_.front();
-            const Vertex &v = vertices_[top.id];
+            const Slot &v = slots_[top.id];
             if (!v.alive || v.generation != top.generation || v.used)
             {
                 std::pop_heap(heap_.begin(), heap_.end());
@@ -218,13 +287,69 @@ namespace cablenav::planning
         {
             // drop stale entries (cut or used vertices) so the heap stays O(live vertices)
             heap_.clear();
-            for (std::size_t u : alive_)
-                if (!vertices_[u].used && u != v)
-                    heap_.push_back({vertices_[u].norm, u, vertices_[u].generation});
+            for (std::uint32_t u : alive_)
+                if (!slots_[u].used && u != v)
+                    heap_.push_back({slots_[u].norm, u, slots_[u].generation});
             std::make_heap(heap_.begin(), heap_.end());
         }
-        heap_.push_back({vertices_[v].norm, v, vertices_[v].generation});
+        heap_.push_back({slots_[v].norm, static_cast<std::uint32_t>(v), slots_[v].generation});
         std::push_heap(heap_.begin(), heap_.end());
+    }
+
+    std::uint32_t Polytope::allocateBlock(unsigned int cls)
+    {
+        if (cls >= numClasses)
+            throw std::length_error("Polytope: tight set or adjacency list too large");
+        std::uint32_t off = freeBlocks_[cls];
+        if (off != noBlock)
+        {
+            freeBlocks_[cls] = pool_[off];
+            return off;
+        }
+        const std::size_t size = pool_.size() + (std::size_t(1) << cls);
+        if (size >= noBlock)
+            throw std::length_error("Polytope: storage exhausted");
+        off = static_cast<std::uint32_t>(pool_.size());
+        pool_.resize(size);
+        return off;
+    }
+
+    void Polytope::releaseBlock(std::uint32_t offset, unsigned int cls)
+    {
+        pool_[offset] = freeBlocks_[cls];
+        freeBlocks_[cls] = offset;
+    }
+
+    void Polytope::pushTight(std::size_t v, std::uint32_t h)
+    {
+        if (slots_[v].numTight == (std::uint32_t(1) << slots_[v].tightClass))
+        {
+            const unsigned int cls = slots_[v].tightClass + 1U;
+            const std::uint32_t off = allocateBlock(cls);  // may move pool_
+            Slot &s = slots_[v];
+            std::copy(pool_.data() + s.tight, pool_.data() + s.tight + s.numTight, pool_.data() + off);
+            releaseBlock(s.tight, s.tightClass);
+            s.tight = off;
+            s.tightClass = static_cast<std::uint8_t>(cls);
+        }
+        Slot &s = slots_[v];
+        pool_[s.tight + s.numTight++] = h;
+    }
+
+    void Polytope::pushNbr(std::size_t v, std::uint32_t w)
+    {
+        if (slots_[v].numNbrs == (std::uint32_t(1) << slots_[v].nbrsClass))
+        {
+            const unsigned int cls = slots_[v].nbrsClass + 1U;
+            const std::uint32_t off = allocateBlock(cls);  // may move pool_
+            Slot &s = slots_[v];
+            std::copy(pool_.data() + s.nbrs, pool_.data() + s.nbrs + s.numNbrs, pool_.data() + off);
+            releaseBlock(s.nbrs, s.nbrsClass);
+            s.nbrs = off;
+            s.nbrsClass = static_cast<std::uint8_t>(cls);
+        }
+        Slot &s = slots_[v];
+        pool_[s.nbrs + s.numNbrs++] = w;
     }
 
     std::size_t Polytope::allocateVertex()
@@ -237,33 +362,36 @@ namespace cablenav::planning
         }
         else
         {
-            v = vertices_.size();
-            vertices_.emplace_back();
+            v = slots_.size();
+            if (v >= noBlock)
+                throw std::length_error("Polytope: too many vertices");
+            slots_.emplace_back();
+            coords_.resize(coords_.size() + k_);
         }
-        Vertex &vx = vertices_[v];
-        vx.alive = true;
-        vx.used = false;
-        vx.tight.clear();
-        vx.tightIds.clear();
-        vx.nbrs.clear();
-        vx.alivePos = alive_.size();
-        alive_.push_back(v);
+        Slot &s = slots_[v];
+        s.alive = true;
+        s.used = false;
+        s.numTight = 0;
+        s.numNbrs = 0;
+        s.alivePos = static_cast<std::uint32_t>(alive_.size());
+        alive_.push_back(static_cast<std::uint32_t>(v));
         return v;
     }
 
     void Polytope::freeVertex(std::size_t v)
     {
-        Vertex &vx = vertices_[v];
-        vx.alive = false;
-        ++vx.generation;
-        vx.tight.clear();
-        vx.tightIds.clear();
-        vx.nbrs.clear();
-        const std::size_t last = alive_.back();
-        alive_[vx.alivePos] = last;
-        vertices_[last].alivePos = vx.alivePos;
+        Slot &s = slots_[v];
+        s.alive = false;
+        ++s.generation;
+        releaseBlock(s.tight, s.tightClass);
+        releaseBlock(s.nbrs, s.nbrsClass);
+        s.numTight = 0;
+        s.numNbrs = 0;
+        const std::uint32_t last = alive_.back();
+        alive_[s.alivePos] = last;
+        slots_[last].alivePos = s.alivePos;
         alive_.pop_back();
-        free_.push_back(v);
+        free_.push_back(static_cast<std::uint32_t>(v));
     }
 
     void Polytope::clearVertices()
@@ -275,47 +403,55 @@ namespace cablenav::planning
 
     double Polytope::evaluate(std::size_t v)
     {
-        Vertex &vx = vertices_[v];
-        if (vx.stamp != stamp_)
+        Slot &s = slots_[v];
+        if (s.stamp != stamp_)
         {
-            vx.stamp = stamp_;
-            vx.f = a_.dot(vx.x) - b_;
+            s.stamp = stamp_;
+            s.f = a_.dot(Eigen::Map<const Eigen::VectorXd>(coords(v), k_)) - b_;
             ++work_;
         }
-        return vx.f;
+        return s.f;
     }
 
     void Polytope::connect(std::size_t x, std::size_t y)
     {
         if (x == y)
             return;
-        std::vector<std::size_t> &nx = vertices_[x].nbrs;
-        if (std::find(nx.begin(), nx.end(), y) != nx.end())
+        const Slot &sx = slots_[x];
+        const std::uint32_t *nx = nbrsOf(sx);
+        if (std::find(nx, nx + sx.numNbrs, static_cast<std::uint32_t>(y)) != nx + sx.numNbrs)
             return;
-        nx.push_back(y);
-        vertices_[y].nbrs.push_back(x);
+        pushNbr(x, static_cast<std::uint32_t>(y));
+        pushNbr(y, static_cast<std::uint32_t>(x));
     }
 
     void Polytope::addTight(std::size_t v, int h)
     {
-        Vertex &vx = vertices_[v];
+        const Slot &s = slots_[v];
         // h is the newest halfspace, so it has the largest index
-        if (!vx.tight.empty() && vx.tight.back() == h)
+        if (s.numTight > 0 && tightOf(s)[s.numTight - 1] == static_cast<std::uint32_t>(h))
             return;
-        vx.tight.push_back(h);
-        vx.tightIds.insert(std::upper_bound(vx.tightIds.begin(), vx.tightIds.end(), ids_[h]), ids_[h]);
+        pushTight(v, static_cast<std::uint32_t>(h));
     }
 
-    int Polytope::rank(const std::vector<int> &halfspaces) const
+    int Polytope::rank(const std::uint32_t *halfspaces, std::size_t n) const
     {
-        if (halfspaces.empty())
+        if (n == 0)
             return 0;
-        Eigen::MatrixXd m(static_cast<Eigen::Index>(halfspaces.size()), static_cast<Eigen::Index>(k_));
-        for (std::size_t i = 0; i < halfspaces.size(); ++i)
-            m.row(static_cast<Eigen::Index>(i)) = normals_[static_cast<std::size_t>(halfspaces[i])].transpose();
-        Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(m);
-        qr.setThreshold(rankThreshold);
-        return static_cast<int>(qr.rank());
+        // one workspace per row count, so that the same sizes never allocate twice
+        auto &works = scratch().rank;
+        if (works.size() <= n)
+            works.resize(n + 1);
+        if (!works[n])
+            works[n] = std::make_unique<RankWork>();
+        RankWork &w = *works[n];
+        w.m.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(k_));
+        for (std::size_t i = 0; i < n; ++i)
+            w.m.row(static_cast<Eigen::Index>(i)) =
+                Eigen::Map<const Eigen::VectorXd>(normals_.data() + std::size_t(halfspaces[i]) * k_, k_).transpose();
+        w.qr.compute(w.m);
+        w.qr.setThreshold(rankThreshold);
+        return static_cast<int>(w.qr.rank());
     }
 
     std::size_t Polytope::startVertex()
@@ -343,14 +479,21 @@ namespace cablenav::planning
             throw std::invalid_argument("Polytope::clip: normal has the wrong dimension");
         if (!a.allFinite() || !std::isfinite(b))
             throw std::invalid_argument("Polytope::clip: non-finite halfspace");
-        ++stamp_;
+        if (++stamp_ == 0)
+        {
+            // the 32-bit clip counter wrapped: forget all stamps
+            for (Slot &s : slots_)
+                s.stamp = s.mark = 0;
+            stamp_ = 1;
+        }
         work_ = 0;
+        compact_ = false;
 
         const double na = a.norm();
         if (na == 0.0)
         {
             // 0·s <= b: everything or nothing
-            normals_.push_back(Eigen::VectorXd::Zero(k_));
+            normals_.resize(normals_.size() + k_, 0.0);
             offsets_.push_back(b);
             ids_.push_back(id);
             if (b >= -tol_ || alive_.empty())
@@ -361,12 +504,13 @@ namespace cablenav::planning
         }
         a_ = a / na;
         b_ = b / na;
-        const int h = static_cast<int>(normals_.size());
-        normals_.push_back(a_);
+        const int h = static_cast<int>(offsets_.size());
+        normals_.insert(normals_.end(), a_.data(), a_.data() + k_);
         offsets_.push_back(b_);
         ids_.push_back(id);
         if (alive_.empty())
             return false;
+        Scratch &ws = scratch();
 
         // 1. greedy walk on the vertex graph increasing f = a·s - b until a vertex is outside, or a
         // vertex without a better neighbour (the maximum of f over P: on a polytope a vertex
@@ -377,13 +521,15 @@ namespace cablenav::planning
         {
             std::size_t best = cur;
             double fb = fc;
-            for (std::size_t nb : vertices_[cur].nbrs)
+            const Slot &sc = slots_[cur];
+            const std::uint32_t *nb = nbrsOf(sc);
+            for (std::uint32_t i = 0; i < sc.numNbrs; ++i)
             {
-                const double f = evaluate(nb);
+                const double f = evaluate(nb[i]);
                 if (f > fb)
                 {
                     fb = f;
-                    best = nb;
+                    best = nb[i];
                     if (f > tol_)
                         break;
                 }
@@ -401,23 +547,26 @@ namespace cablenav::planning
             hint_ = cur;
             if (fc >= -tol_)
             {
-                std::vector<std::size_t> &on = on_;
-                on.assign(1, cur);
-                vertices_[cur].mark = stamp_;
+                std::vector<std::uint32_t> &on = ws.on;
+                on.assign(1, static_cast<std::uint32_t>(cur));
+                slots_[cur].mark = stamp_;
                 for (std::size_t i = 0; i < on.size(); ++i)
                 {
-                    for (std::size_t nb : vertices_[on[i]].nbrs)
+                    const Slot &so = slots_[on[i]];
+                    const std::uint32_t *nb = nbrsOf(so);
+                    for (std::uint32_t j = 0; j < so.numNbrs; ++j)
                     {
-                        if (vertices_[nb].mark == stamp_)
+                        const std::uint32_t w = nb[j];
+                        if (slots_[w].mark == stamp_)
                             continue;
-                        if (evaluate(nb) >= -tol_)
+                        if (evaluate(w) >= -tol_)
                         {
-                            vertices_[nb].mark = stamp_;
-                            on.push_back(nb);
+                            slots_[w].mark = stamp_;
+                            on.push_back(w);
                         }
                     }
                 }
-                for (std::size_t v : on)
+                for (std::uint32_t v : on)
                     addTight(v, h);
             }
             return false;
@@ -426,24 +575,27 @@ namespace cablenav::planning
         // 2. the outside vertices are connected in the vertex graph (an upper level set of a linear
         // function on a polytope): breadth-first search from cur. Record the edges leaving the set
         // towards strictly inside vertices and the vertices on the plane adjacent to it.
-        std::vector<std::size_t> &outside = outside_;
-        outside.assign(1, cur);
-        std::vector<std::size_t> &onPlane = onPlane_;  // on-plane vertices adjacent to an outside vertex first
+        std::vector<std::uint32_t> &outside = ws.outside;
+        outside.assign(1, static_cast<std::uint32_t>(cur));
+        std::vector<std::uint32_t> &onPlane = ws.onPlane;  // on-plane vertices adjacent to an outside vertex first
         onPlane.clear();
-        std::vector<std::pair<std::size_t, std::size_t>> &crossing = crossing_;  // (inside, outside)
+        auto &crossing = ws.crossing;  // (inside, outside)
         crossing.clear();
-        vertices_[cur].mark = stamp_;
+        slots_[cur].mark = stamp_;
         for (std::size_t i = 0; i < outside.size(); ++i)
         {
-            const std::size_t w = outside[i];
-            for (std::size_t nb : vertices_[w].nbrs)
+            const std::uint32_t w = outside[i];
+            const Slot &sw = slots_[w];
+            const std::uint32_t *nbw = nbrsOf(sw);
+            for (std::uint32_t j = 0; j < sw.numNbrs; ++j)
             {
+                const std::uint32_t nb = nbw[j];
                 const double f = evaluate(nb);
                 if (f >= -tol_)  // outside or on the plane
                 {
-                    if (vertices_[nb].mark != stamp_)
+                    if (slots_[nb].mark != stamp_)
                     {
-                        vertices_[nb].mark = stamp_;
+                        slots_[nb].mark = stamp_;
                         (f > tol_ ? outside : onPlane).push_back(nb);
                     }
                 }
@@ -464,64 +616,85 @@ namespace cablenav::planning
         const std::size_t numAdjacentOnPlane = onPlane.size();
         for (std::size_t i = 0; i < onPlane.size(); ++i)
         {
-            for (std::size_t nb : vertices_[onPlane[i]].nbrs)
+            const Slot &so = slots_[onPlane[i]];
+            const std::uint32_t *nbo = nbrsOf(so);
+            for (std::uint32_t j = 0; j < so.numNbrs; ++j)
             {
-                if (vertices_[nb].mark == stamp_)
+                const std::uint32_t nb = nbo[j];
+                if (slots_[nb].mark == stamp_)
                     continue;
                 const double f = evaluate(nb);
                 if (f >= -tol_ && f <= tol_)
                 {
-                    vertices_[nb].mark = stamp_;
+                    slots_[nb].mark = stamp_;
                     onPlane.push_back(nb);
                 }
             }
         }
-        for (std::size_t v : onPlane)
+        for (std::uint32_t v : onPlane)
             addTight(v, h);
 
         // 4. a new vertex on every edge (strictly inside u, outside w); its tight set is the
         // constraints tight on the edge (shared by u and w) plus the new one.
-        std::vector<std::size_t> &face = face_;
+        std::vector<std::uint32_t> &face = ws.face;
         face.clear();
+        std::vector<std::uint32_t> &common = ws.common;
         for (const auto &[u, w] : crossing)
         {
-            const std::size_t nv = allocateVertex();  // may reallocate vertices_
-            Vertex &U = vertices_[u];
-            const Vertex &W = vertices_[w];
-            Vertex &V = vertices_[nv];
+            // the shared constraints first (the allocations below may move pool_)
+            {
+                const Slot &U = slots_[u], &W = slots_[w];
+                common.clear();
+                std::set_intersection(tightOf(U), tightOf(U) + U.numTight, tightOf(W), tightOf(W) + W.numTight,
+                                      std::back_inserter(common));
+                common.push_back(static_cast<std::uint32_t>(h));
+            }
+            const std::size_t nv = allocateVertex();  // may reallocate slots_ and coords_
+            const unsigned int tc = std::max(minTightClass_, sizeClass(common.size()));
+            const std::uint32_t tightBlock = allocateBlock(tc);
+            const std::uint32_t nbrsBlock = allocateBlock(minNbrsClass_);
+            Slot &U = slots_[u];
+            const Slot &W = slots_[w];
+            Slot &V = slots_[nv];
             const double t = U.f / (U.f - W.f);
-            V.x = U.x + t * (W.x - U.x);
-            V.norm = V.x.norm();
-            std::set_intersection(U.tight.begin(), U.tight.end(), W.tight.begin(), W.tight.end(),
-                                  std::back_inserter(V.tight));
-            V.tight.push_back(h);
-            for (int hs : V.tight)
-                V.tightIds.push_back(ids_[static_cast<std::size_t>(hs)]);
-            std::sort(V.tightIds.begin(), V.tightIds.end());
-            V.nbrs.push_back(u);
+            const double *xu = coords(u), *xw = coords(w);
+            double *xv = coords(nv);
+            for (unsigned int i = 0; i < k_; ++i)
+                xv[i] = xu[i] + t * (xw[i] - xu[i]);
+            V.norm = Eigen::Map<const Eigen::VectorXd>(xv, k_).norm();
+            V.tight = tightBlock;
+            V.tightClass = static_cast<std::uint8_t>(tc);
+            std::copy(common.begin(), common.end(), pool_.data() + tightBlock);
+            V.numTight = static_cast<std::uint32_t>(common.size());
+            V.nbrs = nbrsBlock;
+            V.nbrsClass = static_cast<std::uint8_t>(minNbrsClass_);
+            pool_[nbrsBlock] = u;
+            V.numNbrs = 1;
             V.stamp = stamp_;
             V.f = 0.0;
             V.mark = stamp_;
-            *std::find(U.nbrs.begin(), U.nbrs.end(), w) = nv;
+            std::uint32_t *nbu = nbrsOf(U);
+            *std::find(nbu, nbu + U.numNbrs, w) = static_cast<std::uint32_t>(nv);
             ++work_;
             pushHeap(nv);
-            face.push_back(nv);
+            face.push_back(static_cast<std::uint32_t>(nv));
         }
 
         // 5. drop the edges to outside vertices from the on-plane vertices, then delete those.
         for (std::size_t i = 0; i < numAdjacentOnPlane; ++i)
         {
-            std::vector<std::size_t> &nbrs = vertices_[onPlane[i]].nbrs;
-            nbrs.erase(std::remove_if(nbrs.begin(), nbrs.end(),
-                                      [&](std::size_t nb)
-                                      {
-                                          const Vertex &x = vertices_[nb];
-                                          return x.stamp == stamp_ && x.f > tol_;
-                                      }),
-                       nbrs.end());
+            Slot &so = slots_[onPlane[i]];
+            std::uint32_t *nbo = nbrsOf(so);
+            std::uint32_t *end = std::remove_if(nbo, nbo + so.numNbrs,
+                                                [&](std::uint32_t nb)
+                                                {
+                                                    const Slot &x = slots_[nb];
+                                                    return x.stamp == stamp_ && x.f > tol_;
+                                                });
+            so.numNbrs = static_cast<std::uint32_t>(end - nbo);
             face.push_back(onPlane[i]);
         }
-        for (std::size_t w : outside)
+        for (std::uint32_t w : outside)
             freeVertex(w);
 
         // 6. edges of the new face
@@ -530,7 +703,7 @@ namespace cablenav::planning
         return true;
     }
 
-    void Polytope::linkNewFace(const std::vector<std::size_t> &faceVertices, int h)
+    void Polytope::linkNewFace(const std::vector<std::uint32_t> &faceVertices, int h)
     {
         // New edges lie in the plane of halfspace h and join two vertices of the new face whose
         // common tight constraints have rank k-1; such a set always contains h and a (k-2)-subset S
@@ -538,23 +711,41 @@ namespace cablenav::planning
         // S: a key's constraints define a line, which holds at most two vertices (the ends of the
         // edge). Vertices with exactly k tight constraints (the usual case) have k-1 keys and need
         // no rank test. Only the vertices adjacent to the cut take part: the other on-plane vertices
-        // keep their edges, which all lie in old faces. The keys are stored flat and sorted (no hash
-        // map of vectors: nothing is allocated once the workspaces have grown).
+        // keep their edges, which all lie in old faces. Equal keys are grouped by sorting; the groups
+        // are linked in the lexicographic order of their keys. A key of k-2 halfspace indices is
+        // packed into one 64-bit integer whenever the indices fit (always for k <= 4; for k = 6 up
+        // to 65,536 halfspaces), so the sort compares plain integers; otherwise the keys are stored
+        // flat and sorted with a lexicographic comparator.
         if (k_ < 2)
             return;
+        Scratch &ws = scratch();
         const std::size_t r = k_ - 2;
-        keyBuf_.clear();
-        keyOwner_.clear();
-        heavy_.clear();
-        key_.resize(r);
-        auto addKey = [&](std::size_t x) {
-            keyBuf_.insert(keyBuf_.end(), key_.begin(), key_.end());
-            keyOwner_.push_back(x);
+        const unsigned int bits = r == 0 ? 64U : static_cast<unsigned int>(64 / r);
+        const bool packable = bits >= 32 || offsets_.size() <= (std::size_t(1) << bits);
+        ws.heavy.clear();
+        ws.key.resize(r);
+        ws.packed.clear();
+        ws.keyBuf.clear();
+        ws.keyOwner.clear();
+        auto addKey = [&](std::uint32_t x) {
+            if (packable)
+            {
+                std::uint64_t p = 0;
+                for (std::size_t i = 0; i < r; ++i)
+                    p = (bits >= 64 ? 0 : (p << bits)) | static_cast<std::uint64_t>(ws.key[i]);
+                ws.packed.emplace_back(p, x);
+            }
+            else
+            {
+                ws.keyBuf.insert(ws.keyBuf.end(), ws.key.begin(), ws.key.end());
+                ws.keyOwner.push_back(x);
+            }
         };
-        for (std::size_t x : faceVertices)
+        for (std::uint32_t x : faceVertices)
         {
-            const std::vector<int> &tight = vertices_[x].tight;
-            const std::size_t m = tight.size() - 1;  // tight.back() == h
+            const Slot &sx = slots_[x];
+            const std::uint32_t *tight = tightOf(sx);
+            const std::size_t m = sx.numTight - 1;  // tight[m] == h
             if (m < r)
                 continue;
             if (m == k_ - 1)
@@ -564,100 +755,181 @@ namespace cablenav::planning
                     std::size_t j = 0;
                     for (std::size_t i = 0; i < m; ++i)
                         if (i != drop)
-                            key_[j++] = tight[i];
+                            ws.key[j++] = static_cast<int>(tight[i]);
                     addKey(x);
                 }
                 continue;
             }
             if (binomialCapped(m, r, maxSubsets) > maxSubsets)
             {
-                heavy_.push_back(x);
+                ws.heavy.push_back(x);
                 continue;
             }
-            comb_.resize(r);
+            ws.comb.resize(r);
             for (std::size_t i = 0; i < r; ++i)
-                comb_[i] = i;
+                ws.comb[i] = i;
             while (true)
             {
-                test_.clear();
+                ws.common.clear();
                 for (std::size_t i = 0; i < r; ++i)
                 {
-                    key_[i] = tight[comb_[i]];
-                    test_.push_back(key_[i]);
+                    ws.key[i] = static_cast<int>(tightOf(slots_[x])[ws.comb[i]]);
+                    ws.common.push_back(static_cast<std::uint32_t>(ws.key[i]));
                 }
-                test_.push_back(h);
-                if (rank(test_) == static_cast<int>(k_) - 1)
+                ws.common.push_back(static_cast<std::uint32_t>(h));
+                if (rank(ws.common.data(), ws.common.size()) == static_cast<int>(k_) - 1)
                     addKey(x);
                 // next combination
                 std::size_t i = r;
-                while (i > 0 && comb_[i - 1] == m - r + i - 1)
+                while (i > 0 && ws.comb[i - 1] == m - r + i - 1)
                     --i;
                 if (i == 0)
                     break;
-                ++comb_[i - 1];
+                ++ws.comb[i - 1];
                 for (std::size_t j = i; j < r; ++j)
-                    comb_[j] = comb_[j - 1] + 1;
+                    ws.comb[j] = ws.comb[j - 1] + 1;
             }
         }
 
-        // group equal keys: sort the key indices lexicographically
-        const std::size_t numKeys = keyOwner_.size();
-        keyOrder_.resize(numKeys);
-        for (std::size_t i = 0; i < numKeys; ++i)
-            keyOrder_[i] = i;
-        const int *kb = keyBuf_.data();
-        auto keyLess = [kb, r](std::size_t p, std::size_t q) {
-            return std::lexicographical_compare(kb + p * r, kb + p * r + r, kb + q * r, kb + q * r + r);
-        };
-        std::sort(keyOrder_.begin(), keyOrder_.end(), keyLess);
-        for (std::size_t lo = 0; lo < numKeys;)
-        {
-            std::size_t hi = lo + 1;
-            while (hi < numKeys && !keyLess(keyOrder_[lo], keyOrder_[hi]))
-                ++hi;
-            if (hi - lo >= 2)
+        // the groups of equal keys, in key order: vertices on one line
+        auto linkGroup = [&](std::vector<std::uint32_t> &vs) {
+            std::sort(vs.begin(), vs.end());
+            vs.erase(std::unique(vs.begin(), vs.end()), vs.end());
+            if (vs.size() == 2)
+                connect(vs[0], vs[1]);
+            else if (vs.size() > 2)
             {
-                group_.clear();
-                for (std::size_t i = lo; i < hi; ++i)
-                    group_.push_back(keyOwner_[keyOrder_[i]]);
-                std::sort(group_.begin(), group_.end());
-                group_.erase(std::unique(group_.begin(), group_.end()), group_.end());
-                std::vector<std::size_t> &vs = group_;
-                if (vs.size() == 2)
-                    connect(vs[0], vs[1]);
-                else if (vs.size() > 2)
-                {
-                    // cannot happen with exact tight sets (a line holds at most two vertices of a
-                    // polytope); with near-duplicate vertices chain them along the line instead
-                    const Eigen::VectorXd &p0 = vertices_[vs[0]].x;
-                    std::size_t far = vs[1];
-                    for (std::size_t v : vs)
-                        if ((vertices_[v].x - p0).squaredNorm() > (vertices_[far].x - p0).squaredNorm())
-                            far = v;
-                    const Eigen::VectorXd dir = vertices_[far].x - p0;
-                    std::sort(vs.begin(), vs.end(), [&](std::size_t p, std::size_t q)
-                              { return dir.dot(vertices_[p].x) < dir.dot(vertices_[q].x); });
-                    for (std::size_t i = 0; i + 1 < vs.size(); ++i)
-                        connect(vs[i], vs[i + 1]);
-                }
+                // cannot happen with exact tight sets (a line holds at most two vertices of a
+                // polytope); with near-duplicate vertices chain them along the line instead
+                const Eigen::Map<const Eigen::VectorXd> p0(coords(vs[0]), k_);
+                auto x = [&](std::uint32_t v) { return Eigen::Map<const Eigen::VectorXd>(coords(v), k_); };
+                std::uint32_t far = vs[1];
+                for (std::uint32_t v : vs)
+                    if ((x(v) - p0).squaredNorm() > (x(far) - p0).squaredNorm())
+                        far = v;
+                const Eigen::VectorXd dir = x(far) - p0;
+                std::sort(vs.begin(), vs.end(),
+                          [&](std::uint32_t p, std::uint32_t q) { return dir.dot(x(p)) < dir.dot(x(q)); });
+                for (std::size_t i = 0; i + 1 < vs.size(); ++i)
+                    connect(vs[i], vs[i + 1]);
             }
-            lo = hi;
+        };
+        std::vector<std::uint32_t> &group = ws.group;
+        if (packable)
+        {
+            auto &keys = ws.packed;
+            std::sort(keys.begin(), keys.end());
+            const std::size_t numKeys = keys.size();
+            for (std::size_t lo = 0; lo < numKeys;)
+            {
+                std::size_t hi = lo + 1;
+                while (hi < numKeys && keys[hi].first == keys[lo].first)
+                    ++hi;
+                if (hi - lo == 2)
+                {
+                    if (keys[lo].second != keys[lo + 1].second)
+                        connect(keys[lo].second, keys[lo + 1].second);
+                }
+                else if (hi - lo > 2)
+                {
+                    group.clear();
+                    for (std::size_t i = lo; i < hi; ++i)
+                        group.push_back(keys[i].second);
+                    linkGroup(group);
+                }
+                lo = hi;
+            }
+        }
+        else
+        {
+            const std::size_t numKeys = ws.keyOwner.size();
+            ws.keyOrder.resize(numKeys);
+            for (std::size_t i = 0; i < numKeys; ++i)
+                ws.keyOrder[i] = static_cast<std::uint32_t>(i);
+            const int *kb = ws.keyBuf.data();
+            auto keyLess = [kb, r](std::uint32_t p, std::uint32_t q) {
+                return std::lexicographical_compare(kb + p * r, kb + p * r + r, kb + q * r, kb + q * r + r);
+            };
+            std::sort(ws.keyOrder.begin(), ws.keyOrder.end(), keyLess);
+            for (std::size_t lo = 0; lo < numKeys;)
+            {
+                std::size_t hi = lo + 1;
+                while (hi < numKeys && !keyLess(ws.keyOrder[lo], ws.keyOrder[hi]))
+                    ++hi;
+                if (hi - lo >= 2)
+                {
+                    group.clear();
+                    for (std::size_t i = lo; i < hi; ++i)
+                        group.push_back(ws.keyOwner[ws.keyOrder[i]]);
+                    linkGroup(group);
+                }
+                lo = hi;
+            }
         }
 
-        for (std::size_t x : heavy_)
+        for (std::uint32_t x : ws.heavy)
         {
-            for (std::size_t y : faceVertices)
+            for (std::uint32_t y : faceVertices)
             {
                 if (y == x)
                     continue;
-                common_.clear();
-                const std::vector<int> &tx = vertices_[x].tight;
-                const std::vector<int> &ty = vertices_[y].tight;
-                std::set_intersection(tx.begin(), tx.end(), ty.begin(), ty.end(), std::back_inserter(common_));
-                if (common_.size() + 1 >= k_ && rank(common_) == static_cast<int>(k_) - 1)
+                ws.common.clear();
+                const Slot &sx = slots_[x], &sy = slots_[y];
+                std::set_intersection(tightOf(sx), tightOf(sx) + sx.numTight, tightOf(sy), tightOf(sy) + sy.numTight,
+                                      std::back_inserter(ws.common));
+                if (ws.common.size() + 1 >= k_ && rank(ws.common.data(), ws.common.size()) == static_cast<int>(k_) - 1)
                     connect(x, y);
             }
         }
+    }
+
+    void Polytope::compact()
+    {
+        if (compact_)
+            return;
+        // the blocks of the live vertices, repacked in slot order into the smallest classes that fit
+        std::size_t need = 0;
+        for (const Slot &s : slots_)
+            if (s.alive)
+                need += (std::size_t(1) << std::max(minTightClass_, sizeClass(s.numTight))) +
+                        (std::size_t(1) << std::max(minNbrsClass_, sizeClass(s.numNbrs)));
+        std::vector<std::uint32_t> pool;
+        pool.reserve(need);
+        for (Slot &s : slots_)
+        {
+            if (!s.alive)
+                continue;
+            const unsigned int tc = std::max(minTightClass_, sizeClass(s.numTight));
+            const unsigned int nc = std::max(minNbrsClass_, sizeClass(s.numNbrs));
+            const std::uint32_t t = static_cast<std::uint32_t>(pool.size());
+            pool.insert(pool.end(), pool_.begin() + s.tight, pool_.begin() + s.tight + s.numTight);
+            pool.resize(t + (std::size_t(1) << tc));
+            const std::uint32_t n = static_cast<std::uint32_t>(pool.size());
+            pool.insert(pool.end(), pool_.begin() + s.nbrs, pool_.begin() + s.nbrs + s.numNbrs);
+            pool.resize(n + (std::size_t(1) << nc));
+            s.tight = t;
+            s.tightClass = static_cast<std::uint8_t>(tc);
+            s.nbrs = n;
+            s.nbrsClass = static_cast<std::uint8_t>(nc);
+        }
+        pool_.swap(pool);
+        std::fill(std::begin(freeBlocks_), std::end(freeBlocks_), noBlock);
+        shrink(slots_);
+        shrink(coords_);
+        shrink(alive_);
+        shrink(free_);
+        shrink(heap_);
+        shrink(normals_);
+        shrink(offsets_);
+        shrink(ids_);
+        compact_ = true;
+    }
+
+    std::size_t Polytope::memoryBytes() const
+    {
+        return bytesOf(slots_) + bytesOf(coords_) + bytesOf(pool_) + bytesOf(alive_) + bytesOf(free_) +
+               bytesOf(heap_) + bytesOf(normals_) + bytesOf(offsets_) + bytesOf(ids_) +
+               static_cast<std::size_t>(a_.size()) * sizeof(double);
     }
 
     bool Polytope::checkInvariants(std::string *why, bool strict) const
@@ -665,52 +937,88 @@ namespace cablenav::planning
         std::ostringstream msg;
         const double slack = 100.0 * tol_ + 1e-12;
         std::size_t numAlive = 0;
-        for (std::size_t v = 0; v < vertices_.size(); ++v)
+        std::vector<std::uint32_t> common;
+        for (std::size_t v = 0; v < slots_.size(); ++v)
         {
-            const Vertex &vx = vertices_[v];
-            if (!vx.alive)
+            const Slot &sv = slots_[v];
+            if (!sv.alive)
                 continue;
             ++numAlive;
-            if (vx.alivePos >= alive_.size() || alive_[vx.alivePos] != v)
+            if (sv.alivePos >= alive_.size() || alive_[sv.alivePos] != v)
                 msg << "vertex " << v << ": bad alive list position\n";
-            for (std::size_t i = 0; i < normals_.size(); ++i)
+            if (sv.numTight > (std::uint32_t(1) << sv.tightClass) || sv.numNbrs > (std::uint32_t(1) << sv.nbrsClass) ||
+                sv.tight + (std::size_t(1) << sv.tightClass) > pool_.size() ||
+                sv.nbrs + (std::size_t(1) << sv.nbrsClass) > pool_.size())
             {
-                const double f = normals_[i].dot(vx.x) - offsets_[i];
-                const bool isTight = std::binary_search(vx.tight.begin(), vx.tight.end(), static_cast<int>(i));
+                msg << "vertex " << v << ": storage block out of range\n";
+                continue;
+            }
+            const std::uint32_t *tb = tightOf(sv), *te = tb + sv.numTight;
+            const Eigen::Map<const Eigen::VectorXd> x(coords(v), k_);
+            for (std::size_t i = 0; i < offsets_.size(); ++i)
+            {
+                const double f = halfspaceNormal(i).dot(x) - offsets_[i];
+                const bool isTight = std::binary_search(tb, te, static_cast<std::uint32_t>(i));
                 if (f > slack)
                     msg << "vertex " << v << " violates halfspace " << i << " by " << f << "\n";
                 if (isTight && std::abs(f) > slack)
                     msg << "vertex " << v << ": halfspace " << i << " in tight set but off by " << f << "\n";
             }
-            if (!std::is_sorted(vx.tight.begin(), vx.tight.end()) ||
-                std::adjacent_find(vx.tight.begin(), vx.tight.end()) != vx.tight.end())
+            if (!std::is_sorted(tb, te) || std::adjacent_find(tb, te) != te || (te != tb && te[-1] >= offsets_.size()))
                 msg << "vertex " << v << ": tight set not sorted/unique\n";
-            if (!std::is_sorted(vx.tightIds.begin(), vx.tightIds.end()) || vx.tightIds.size() != vx.tight.size())
-                msg << "vertex " << v << ": tight id list inconsistent\n";
-            if (rank(vx.tight) != static_cast<int>(k_))
-                msg << "vertex " << v << ": tight set has rank " << rank(vx.tight) << "\n";
-            for (std::size_t nb : vx.nbrs)
+            const int rv = rank(tb, sv.numTight);
+            if (rv != static_cast<int>(k_))
+                msg << "vertex " << v << ": tight set has rank " << rv << "\n";
+            const std::uint32_t *nb = nbrsOf(sv), *ne = nb + sv.numNbrs;
+            for (const std::uint32_t *p = nb; p != ne; ++p)
             {
-                if (nb >= vertices_.size() || !vertices_[nb].alive)
+                const std::uint32_t w = *p;
+                if (w >= slots_.size() || !slots_[w].alive)
                 {
-                    msg << "vertex " << v << ": dead neighbour " << nb << "\n";
+                    msg << "vertex " << v << ": dead neighbour " << w << "\n";
                     continue;
                 }
-                const std::vector<std::size_t> &back = vertices_[nb].nbrs;
-                if (std::count(back.begin(), back.end(), v) != 1)
-                    msg << "edge " << v << "-" << nb << " not symmetric\n";
-                if (std::count(vx.nbrs.begin(), vx.nbrs.end(), nb) != 1 || nb == v)
-                    msg << "vertex " << v << ": repeated/self neighbour " << nb << "\n";
-                std::vector<int> common;
-                std::set_intersection(vx.tight.begin(), vx.tight.end(), vertices_[nb].tight.begin(),
-                                      vertices_[nb].tight.end(), std::back_inserter(common));
-                const int rc = rank(common);
+                const Slot &sw = slots_[w];
+                const std::uint32_t *back = nbrsOf(sw);
+                if (std::count(back, back + sw.numNbrs, static_cast<std::uint32_t>(v)) != 1)
+                    msg << "edge " << v << "-" << w << " not symmetric\n";
+                if (std::count(nb, ne, w) != 1 || w == v)
+                    msg << "vertex " << v << ": repeated/self neighbour " << w << "\n";
+                common.clear();
+                std::set_intersection(tb, te, tightOf(sw), tightOf(sw) + sw.numTight, std::back_inserter(common));
+                const int rc = rank(common.data(), common.size());
                 if (rc < static_cast<int>(k_) - 1 || (strict && rc != static_cast<int>(k_) - 1))
-                    msg << "edge " << v << "-" << nb << ": common tight set has rank " << rc << "\n";
+                    msg << "edge " << v << "-" << w << ": common tight set has rank " << rc << "\n";
             }
         }
         if (numAlive != alive_.size())
             msg << "alive count mismatch\n";
+        // the free blocks do not overlap the live ones
+        std::vector<char> owner(pool_.size(), 0);
+        for (const Slot &s : slots_)
+        {
+            if (!s.alive)
+                continue;
+            for (const auto &[off, cls] : {std::make_pair(s.tight, s.tightClass), std::make_pair(s.nbrs, s.nbrsClass)})
+                for (std::size_t i = off; i < off + (std::size_t(1) << cls) && i < pool_.size(); ++i)
+                    if (owner[i]++)
+                        msg << "storage block at " << off << " overlaps another\n";
+        }
+        for (unsigned int c = 0; c < numClasses; ++c)
+        {
+            std::size_t steps = 0;
+            for (std::uint32_t off = freeBlocks_[c]; off != noBlock && steps <= pool_.size(); off = pool_[off], ++steps)
+            {
+                if (off + (std::size_t(1) << c) > pool_.size())
+                {
+                    msg << "free block at " << off << " out of range\n";
+                    break;
+                }
+                for (std::size_t i = off; i < off + (std::size_t(1) << c); ++i)
+                    if (owner[i]++)
+                        msg << "free block at " << off << " overlaps another block\n";
+            }
+        }
         const std::string s = msg.str();
         if (why)
             *why = s;

@@ -50,6 +50,14 @@ namespace cablenav::planning
     /// vertex satisfies every halfspace within eps, and a vertex kept on a plane can lie up to about
     /// eps / sin(angle) from the exact crossing of an edge nearly parallel to that plane.
     ///
+    /// Storage. Everything lives in a few flat arrays that are reused as vertices come and go (no heap
+    /// allocation per vertex): the coordinates of slot v are k doubles at v·k of one array, the per-slot
+    /// bookkeeping is one small struct, the tight sets and adjacency lists are blocks of a power-of-two
+    /// capacity in one pooled array of 32-bit integers (a block moves to the next size when it fills up;
+    /// freed blocks are kept on per-size free lists), the halfspace normals are k doubles each in one array.
+    /// The workspaces of clip() are shared by all polytopes of a thread; once they and the pools have grown,
+    /// clip() allocates nothing. compact() gives the slack back (e.g. when a chart is closed).
+    ///
     /// Ids. Vertex ids are slot indices: an id is stable until the vertex is cut; after that the slot
     /// may be reused by a vertex created by a later clip (check isVertex() before using a stored id
     /// across clips if it may have been cut). Halfspace ids are the caller's (e.g. neighbour chart
@@ -89,19 +97,20 @@ namespace cablenav::planning
         /// \brief true if id is the id of a live vertex.
         bool isVertex(std::size_t id) const;
 
-        /// \brief Coordinates of a live vertex.
-        const Eigen::VectorXd &vertex(std::size_t id) const;
+        /// \brief Coordinates of a live vertex (a view into the polytope's storage, valid until the next
+        /// clip() or compact()).
+        Eigen::Map<const Eigen::VectorXd> vertex(std::size_t id) const;
 
         /// \brief Ids of the halfspaces tight at a live vertex, sorted ascending (at least k of them;
-        /// more at a degenerate vertex).
-        const std::vector<int> &tightSet(std::size_t id) const;
+        /// more at a degenerate vertex). A copy.
+        std::vector<int> tightSet(std::size_t id) const;
 
         /// \brief Indices (into the halfspace list, sorted ascending) of the halfspaces tight at a
-        /// live vertex; unlike tightSet() these are unique even if ids repeat.
-        const std::vector<int> &tightHalfspaces(std::size_t id) const;
+        /// live vertex; unlike tightSet() these are unique even if ids repeat. A copy.
+        std::vector<int> tightHalfspaces(std::size_t id) const;
 
-        /// \brief Adjacent vertices of a live vertex (the other ends of its edges).
-        const std::vector<std::size_t> &neighbours(std::size_t id) const;
+        /// \brief Adjacent vertices of a live vertex (the other ends of its edges). A copy.
+        std::vector<std::size_t> neighbours(std::size_t id) const;
 
         /// \brief true if n_i·s - d_i <= tol for every recorded halfspace, box faces included
         /// (normalised halfspaces, so tol is a distance).
@@ -110,8 +119,9 @@ namespace cablenav::planning
         /// \brief Number of recorded halfspaces: the 2k box faces and one per clip() call.
         std::size_t numHalfspaces() const;
 
-        /// \brief Unit normal n_i of halfspace i (zero for a clip() by a == 0).
-        const Eigen::VectorXd &halfspaceNormal(std::size_t i) const;
+        /// \brief Unit normal n_i of halfspace i (zero for a clip() by a == 0); a view valid until the
+        /// next clip() or compact(). Throws std::out_of_range if i >= numHalfspaces().
+        Eigen::Map<const Eigen::VectorXd> halfspaceNormal(std::size_t i) const;
 
         /// \brief Offset d_i of halfspace i (n_i·s <= d_i).
         double halfspaceOffset(std::size_t i) const;
@@ -137,6 +147,19 @@ namespace cablenav::planning
         /// vertices created) done by the last clip(): a work count, not a time.
         std::size_t lastClipWork() const;
 
+        /// \brief Gives back the storage slack: the pooled tight sets and adjacency lists are repacked
+        /// into blocks of the smallest size that fits (the free blocks are dropped) and every array is
+        /// shrunk to its size. Nothing observable changes: vertex ids, coordinates, tight sets,
+        /// adjacency, used marks, the open-vertex order and the results of every later call are those
+        /// without compact() (the polytope stays fully usable; a later clip() grows the arrays again).
+        /// Free slots are kept (the ids of later vertices depend on them). Cheap if nothing changed since
+        /// the last compact(). Meant for a chart that was closed (findOpenVertex() false).
+        void compact();
+
+        /// \brief Heap memory held by this polytope in bytes (capacities of its arrays, not counting the
+        /// clip() workspaces shared by the polytopes of a thread).
+        std::size_t memoryBytes() const;
+
         /// \brief Full consistency check for tests and debugging (scans everything, O(n·m·k)):
         /// every vertex satisfies all halfspaces and those in its tight set (within 100·eps), its
         /// tight set has rank k, adjacency is symmetric and every edge's shared tight constraints
@@ -146,18 +169,21 @@ namespace cablenav::planning
         bool checkInvariants(std::string *why = nullptr, bool strict = true) const;
 
     private:
-        struct Vertex
+        /// per-slot bookkeeping; coordinates, tight set and neighbours live in coords_ and pool_
+        struct Slot
         {
-            Eigen::VectorXd x;
-            std::vector<int> tight;     ///< halfspace indices, sorted
-            std::vector<int> tightIds;  ///< the caller's ids of tight, sorted
-            std::vector<std::size_t> nbrs;
             double norm = 0.0;
-            double f = 0.0;              ///< a·x - b of the current clip (valid if stamp == stamp_)
-            std::uint64_t stamp = 0;     ///< clip in which f was evaluated
-            std::uint64_t mark = 0;      ///< clip in which the vertex was queued / collected
-            std::size_t alivePos = 0;    ///< position in alive_
+            double f = 0.0;               ///< a·x - b of the current clip (valid if stamp == stamp_)
+            std::uint32_t stamp = 0;      ///< clip in which f was evaluated
+            std::uint32_t mark = 0;       ///< clip in which the vertex was queued / collected
+            std::uint32_t tight = 0;      ///< pool_ offset of the tight set (halfspace indices, sorted)
+            std::uint32_t nbrs = 0;       ///< pool_ offset of the adjacency list
+            std::uint32_t numTight = 0;
+            std::uint32_t numNbrs = 0;
+            std::uint32_t alivePos = 0;   ///< position in alive_
             std::uint32_t generation = 0;
+            std::uint8_t tightClass = 0;  ///< the tight block holds 2^tightClass entries
+            std::uint8_t nbrsClass = 0;
             bool alive = false;
             bool used = false;
         };
@@ -165,44 +191,56 @@ namespace cablenav::planning
         struct HeapEntry
         {
             double norm;
-            std::size_t id;
+            std::uint32_t id;
             std::uint32_t generation;
             bool operator<(const HeapEntry &o) const { return norm < o.norm; }
         };
 
+        static constexpr unsigned int numClasses = 32;
+        static constexpr std::uint32_t noBlock = 0xFFFFFFFFu;
+
         double evaluate(std::size_t v);
+        double *coords(std::size_t v) { return coords_.data() + v * k_; }
+        const double *coords(std::size_t v) const { return coords_.data() + v * k_; }
+        std::uint32_t *tightOf(const Slot &s) { return pool_.data() + s.tight; }
+        const std::uint32_t *tightOf(const Slot &s) const { return pool_.data() + s.tight; }
+        std::uint32_t *nbrsOf(const Slot &s) { return pool_.data() + s.nbrs; }
+        const std::uint32_t *nbrsOf(const Slot &s) const { return pool_.data() + s.nbrs; }
+        std::uint32_t allocateBlock(unsigned int cls);
+        void releaseBlock(std::uint32_t offset, unsigned int cls);
+        void pushTight(std::size_t v, std::uint32_t h);
+        void pushNbr(std::size_t v, std::uint32_t w);
         std::size_t allocateVertex();
         void freeVertex(std::size_t v);
         void clearVertices();
         void pushHeap(std::size_t v);
         void connect(std::size_t x, std::size_t y);
         void addTight(std::size_t v, int h);
-        int rank(const std::vector<int> &halfspaces) const;
-        void linkNewFace(const std::vector<std::size_t> &faceVertices, int h);
+        int rank(const std::uint32_t *halfspaces, std::size_t n) const;
+        void linkNewFace(const std::vector<std::uint32_t> &faceVertices, int h);
         std::size_t startVertex();
-        const Vertex &live(std::size_t id) const;
+        const Slot &live(std::size_t id) const;
 
         unsigned int k_;
         double tol_;
-        std::vector<Eigen::VectorXd> normals_;
+        std::vector<double> normals_;  ///< k per halfspace
         std::vector<double> offsets_;
         std::vector<int> ids_;
 
-        std::vector<Vertex> vertices_;
-        std::vector<std::size_t> alive_;
-        std::vector<std::size_t> free_;
+        std::vector<Slot> slots_;
+        std::vector<double> coords_;     ///< k per slot
+        std::vector<std::uint32_t> pool_;  ///< tight-set and adjacency blocks
+        std::uint32_t freeBlocks_[numClasses];  ///< per size class: first free block (linked through its first entry)
+        unsigned int minTightClass_ = 0, minNbrsClass_ = 0;
+        std::vector<std::uint32_t> alive_;
+        std::vector<std::uint32_t> free_;
         std::size_t hint_ = 0;
-        std::uint64_t stamp_ = 0;
+        std::uint32_t stamp_ = 0;
         std::size_t work_ = 0;
+        bool compact_ = false;  ///< nothing changed since the last compact()
         Eigen::VectorXd a_;  ///< normal of the clip in progress
         double b_ = 0.0;     ///< offset of the clip in progress
 
         mutable std::vector<HeapEntry> heap_;
-
-        // clip() workspaces, reused so that a clip allocates nothing once they have grown
-        std::vector<std::size_t> outside_, onPlane_, face_, heavy_, on_;
-        std::vector<std::pair<std::size_t, std::size_t>> crossing_;
-        std::vector<int> keyBuf_, key_, test_, common_;   ///< linkNewFace: the (k-2)-keys, flat
-        std::vector<std::size_t> keyOwner_, keyOrder_, group_, comb_;
     };
 }  // namespace cablenav::planning
