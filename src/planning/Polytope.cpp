@@ -45,6 +45,67 @@ namespace cablenav::planning
             return c;
         }
 
+        /// a·x in exactly the order of Eigen's vectorised dot product (SSE2: packets of two, two
+        /// accumulators), so that vertices and values are bit for bit those of the Eigen expressions
+        /// (test_polytope_differential compares them), without Eigen's dynamic-size overhead
+        inline double orderedDot(const double *a, const double *x, unsigned int n)
+        {
+            if (n < 2)
+                return n == 1 ? a[0] * x[0] : 0.0;
+            const unsigned int n4 = n / 4 * 4, n2 = n / 2 * 2;
+            double p0 = a[0] * x[0], p1 = a[1] * x[1];
+            if (n2 > 2)
+            {
+                double q0 = a[2] * x[2], q1 = a[3] * x[3];
+                for (unsigned int i = 4; i < n4; i += 4)
+                {
+                    p0 += a[i] * x[i];
+                    p1 += a[i + 1] * x[i + 1];
+                    q0 += a[i + 2] * x[i + 2];
+                    q1 += a[i + 3] * x[i + 3];
+                }
+                p0 += q0;
+                p1 += q1;
+                if (n2 > n4)
+                {
+                    p0 += a[n4] * x[n4];
+                    p1 += a[n4 + 1] * x[n4 + 1];
+                }
+            }
+            double res = p0 + p1;
+            for (unsigned int i = n2; i < n; ++i)
+                res += a[i] * x[i];
+            return res;
+        }
+
+        /// sorts v ascending by its low `bits` bits (the others are zero): LSD radix sort, 8 bits a pass
+        void radixSort(std::vector<std::uint64_t> &v, unsigned int bits, std::vector<std::uint64_t> &buf)
+        {
+            if (v.size() < 128)
+            {
+                std::sort(v.begin(), v.end());
+                return;
+            }
+            buf.resize(v.size());
+            std::size_t count[256];
+            for (unsigned int shift = 0; shift < bits; shift += 8)
+            {
+                std::fill(std::begin(count), std::end(count), std::size_t(0));
+                for (std::uint64_t x : v)
+                    ++count[(x >> shift) & 0xFF];
+                std::size_t sum = 0;
+                for (std::size_t &c : count)
+                {
+                    const std::size_t n = c;
+                    c = sum;
+                    sum += n;
+                }
+                for (std::uint64_t x : v)
+                    buf[count[(x >> shift) & 0xFF]++] = x;
+                v.swap(buf);
+            }
+        }
+
         /// a rank test of a fixed number of rows, kept so that it allocates only once
         struct RankWork
         {
@@ -57,7 +118,7 @@ namespace cablenav::planning
         {
             std::vector<std::uint32_t> outside, onPlane, face, heavy, on, common;
             std::vector<std::pair<std::uint32_t, std::uint32_t>> crossing;  ///< (inside, outside)
-            std::vector<std::pair<std::uint64_t, std::uint32_t>> packed;    ///< (packed key, owner)
+            std::vector<std::uint64_t> packed, radixBuf;  ///< linkNewFace: key << ownerBits | owner
             std::vector<int> keyBuf, key, test;  ///< linkNewFace: the (k-2)-keys, flat (unpackable case)
             std::vector<std::uint32_t> keyOwner, keyOrder, group;
             std::vector<std::size_t> comb;
@@ -70,21 +131,21 @@ namespace cablenav::planning
             return s;
         }
 
-        template <class T>
-        std::size_t bytesOf(const std::vector<T> &v)
+        template <class T, class A>
+        std::size_t bytesOf(const std::vector<T, A> &v)
         {
             return v.capacity() * sizeof(T);
         }
 
-        template <class T>
-        void shrink(std::vector<T> &v)
+        template <class T, class A>
+        void shrink(std::vector<T, A> &v)
         {
             if (v.capacity() != v.size())
                 v.shrink_to_fit();
         }
     }  // namespace
 
-    Polytope::Polytope(unsigned int k, double halfWidth, double relativeTolerance) : k_(k)
+    Polytope::Polytope(unsigned int k, double halfWidth, double relativeTolerance) : k_(k), stride_(k + 2)
     {
         if (k == 0 || k > 20)
             throw std::invalid_argument("Polytope: dimension must be in 1..20");
@@ -95,9 +156,6 @@ namespace cablenav::planning
         tol_ = relativeTolerance * halfWidth;
         a_ = Eigen::VectorXd::Zero(k);
         std::fill(std::begin(freeBlocks_), std::end(freeBlocks_), noBlock);
-        // a simple vertex has k tight constraints and k neighbours: room for one more of each
-        minTightClass_ = sizeClass(k + 1);
-        minNbrsClass_ = sizeClass(k + 1);
 
         // box faces: halfspace 2i is s_i <= h (id -(2i+1)), 2i+1 is -s_i <= h (id -(2i+2))
         normals_.assign(2 * std::size_t(k) * k, 0.0);
@@ -114,16 +172,16 @@ namespace cablenav::planning
         // corners: bit i of c set <=> s_i = +h; neighbours differ in one bit
         const std::size_t n = std::size_t(1) << k;
         slots_.resize(n);
-        coords_.resize(n * k);
-        pool_.reserve(n * ((std::size_t(1) << minTightClass_) + (std::size_t(1) << minNbrsClass_)));
+        hot_.resize(n * stride_);
+        pool_.reserve(n * 2 * blockSize(0));
         alive_.reserve(n);
         for (std::size_t c = 0; c < n; ++c)
         {
             Slot &v = slots_[c];
-            v.tight = allocateBlock(minTightClass_);
-            v.tightClass = static_cast<std::uint8_t>(minTightClass_);
-            v.nbrs = allocateBlock(minNbrsClass_);
-            v.nbrsClass = static_cast<std::uint8_t>(minNbrsClass_);
+            v.tight = allocateBlock(0U);
+            v.tightClass = static_cast<std::uint8_t>(0U);
+            v.nbrs = allocateBlock(0U);
+            v.nbrsClass = static_cast<std::uint8_t>(0U);
             double *x = coords(c);
             std::uint32_t *t = tightOf(v), *nb = nbrsOf(v);
             for (unsigned int i = 0; i < k; ++i)
@@ -135,7 +193,7 @@ namespace cablenav::planning
             }
             v.numTight = k;
             v.numNbrs = k;
-            v.norm = Eigen::Map<const Eigen::VectorXd>(x, k).norm();
+            v.norm = std::sqrt(orderedDot(x, x, k));
             v.alive = true;
             v.alivePos = static_cast<std::uint32_t>(alive_.size());
             alive_.push_back(static_cast<std::uint32_t>(c));
@@ -306,7 +364,7 @@ namespace cablenav::planning
             freeBlocks_[cls] = pool_[off];
             return off;
         }
-        const std::size_t size = pool_.size() + (std::size_t(1) << cls);
+        const std::size_t size = pool_.size() + blockSize(cls);
         if (size >= noBlock)
             throw std::length_error("Polytope: storage exhausted");
         off = static_cast<std::uint32_t>(pool_.size());
@@ -322,7 +380,7 @@ namespace cablenav::planning
 
     void Polytope::pushTight(std::size_t v, std::uint32_t h)
     {
-        if (slots_[v].numTight == (std::uint32_t(1) << slots_[v].tightClass))
+        if (slots_[v].numTight == blockSize(slots_[v].tightClass))
         {
             const unsigned int cls = slots_[v].tightClass + 1U;
             const std::uint32_t off = allocateBlock(cls);  // may move pool_
@@ -338,7 +396,7 @@ namespace cablenav::planning
 
     void Polytope::pushNbr(std::size_t v, std::uint32_t w)
     {
-        if (slots_[v].numNbrs == (std::uint32_t(1) << slots_[v].nbrsClass))
+        if (slots_[v].numNbrs == blockSize(slots_[v].nbrsClass))
         {
             const unsigned int cls = slots_[v].nbrsClass + 1U;
             const std::uint32_t off = allocateBlock(cls);  // may move pool_
@@ -366,7 +424,7 @@ namespace cablenav::planning
             if (v >= noBlock)
                 throw std::length_error("Polytope: too many vertices");
             slots_.emplace_back();
-            coords_.resize(coords_.size() + k_);
+            hot_.resize(hot_.size() + stride_);
         }
         Slot &s = slots_[v];
         s.alive = true;
@@ -403,14 +461,14 @@ namespace cablenav::planning
 
     double Polytope::evaluate(std::size_t v)
     {
-        Slot &s = slots_[v];
-        if (s.stamp != stamp_)
+        double *x = coords(v);
+        if (stampOf(v) != stamp_)
         {
-            s.stamp = stamp_;
-            s.f = a_.dot(Eigen::Map<const Eigen::VectorXd>(coords(v), k_)) - b_;
+            setStamp(v, stamp_);
+            x[k_] = orderedDot(a_.data(), x, k_) - b_;
             ++work_;
         }
-        return s.f;
+        return x[k_];
     }
 
     void Polytope::connect(std::size_t x, std::size_t y)
@@ -482,8 +540,11 @@ namespace cablenav::planning
         if (++stamp_ == 0)
         {
             // the 32-bit clip counter wrapped: forget all stamps
-            for (Slot &s : slots_)
-                s.stamp = s.mark = 0;
+            for (std::size_t v = 0; v < slots_.size(); ++v)
+            {
+                setStamp(v, 0);
+                setMark(v, 0);
+            }
             stamp_ = 1;
         }
         work_ = 0;
@@ -549,7 +610,7 @@ namespace cablenav::planning
             {
                 std::vector<std::uint32_t> &on = ws.on;
                 on.assign(1, static_cast<std::uint32_t>(cur));
-                slots_[cur].mark = stamp_;
+                setMark(cur, stamp_);
                 for (std::size_t i = 0; i < on.size(); ++i)
                 {
                     const Slot &so = slots_[on[i]];
@@ -557,11 +618,11 @@ namespace cablenav::planning
                     for (std::uint32_t j = 0; j < so.numNbrs; ++j)
                     {
                         const std::uint32_t w = nb[j];
-                        if (slots_[w].mark == stamp_)
+                        if (markOf(w) == stamp_)
                             continue;
                         if (evaluate(w) >= -tol_)
                         {
-                            slots_[w].mark = stamp_;
+                            setMark(w, stamp_);
                             on.push_back(w);
                         }
                     }
@@ -581,7 +642,7 @@ namespace cablenav::planning
         onPlane.clear();
         auto &crossing = ws.crossing;  // (inside, outside)
         crossing.clear();
-        slots_[cur].mark = stamp_;
+        setMark(cur, stamp_);
         for (std::size_t i = 0; i < outside.size(); ++i)
         {
             const std::uint32_t w = outside[i];
@@ -593,9 +654,9 @@ namespace cablenav::planning
                 const double f = evaluate(nb);
                 if (f >= -tol_)  // outside or on the plane
                 {
-                    if (slots_[nb].mark != stamp_)
+                    if (markOf(nb) != stamp_)
                     {
-                        slots_[nb].mark = stamp_;
+                        setMark(nb, stamp_);
                         (f > tol_ ? outside : onPlane).push_back(nb);
                     }
                 }
@@ -621,12 +682,12 @@ namespace cablenav::planning
             for (std::uint32_t j = 0; j < so.numNbrs; ++j)
             {
                 const std::uint32_t nb = nbo[j];
-                if (slots_[nb].mark == stamp_)
+                if (markOf(nb) == stamp_)
                     continue;
                 const double f = evaluate(nb);
                 if (f >= -tol_ && f <= tol_)
                 {
-                    slots_[nb].mark = stamp_;
+                    setMark(nb, stamp_);
                     onPlane.push_back(nb);
                 }
             }
@@ -649,30 +710,29 @@ namespace cablenav::planning
                                       std::back_inserter(common));
                 common.push_back(static_cast<std::uint32_t>(h));
             }
-            const std::size_t nv = allocateVertex();  // may reallocate slots_ and coords_
-            const unsigned int tc = std::max(minTightClass_, sizeClass(common.size()));
+            const std::size_t nv = allocateVertex();  // may reallocate slots_ and hot_
+            const unsigned int tc = classFor(common.size());
             const std::uint32_t tightBlock = allocateBlock(tc);
-            const std::uint32_t nbrsBlock = allocateBlock(minNbrsClass_);
+            const std::uint32_t nbrsBlock = allocateBlock(0U);
             Slot &U = slots_[u];
-            const Slot &W = slots_[w];
             Slot &V = slots_[nv];
-            const double t = U.f / (U.f - W.f);
+            const double t = fOf(u) / (fOf(u) - fOf(w));
             const double *xu = coords(u), *xw = coords(w);
             double *xv = coords(nv);
             for (unsigned int i = 0; i < k_; ++i)
                 xv[i] = xu[i] + t * (xw[i] - xu[i]);
-            V.norm = Eigen::Map<const Eigen::VectorXd>(xv, k_).norm();
+            V.norm = std::sqrt(orderedDot(xv, xv, k_));
             V.tight = tightBlock;
             V.tightClass = static_cast<std::uint8_t>(tc);
             std::copy(common.begin(), common.end(), pool_.data() + tightBlock);
             V.numTight = static_cast<std::uint32_t>(common.size());
             V.nbrs = nbrsBlock;
-            V.nbrsClass = static_cast<std::uint8_t>(minNbrsClass_);
+            V.nbrsClass = static_cast<std::uint8_t>(0U);
             pool_[nbrsBlock] = u;
             V.numNbrs = 1;
-            V.stamp = stamp_;
-            V.f = 0.0;
-            V.mark = stamp_;
+            setStamp(nv, stamp_);
+            fOf(nv) = 0.0;
+            setMark(nv, stamp_);
             std::uint32_t *nbu = nbrsOf(U);
             *std::find(nbu, nbu + U.numNbrs, w) = static_cast<std::uint32_t>(nv);
             ++work_;
@@ -687,10 +747,7 @@ namespace cablenav::planning
             std::uint32_t *nbo = nbrsOf(so);
             std::uint32_t *end = std::remove_if(nbo, nbo + so.numNbrs,
                                                 [&](std::uint32_t nb)
-                                                {
-                                                    const Slot &x = slots_[nb];
-                                                    return x.stamp == stamp_ && x.f > tol_;
-                                                });
+                                                { return stampOf(nb) == stamp_ && fOf(nb) > tol_; });
             so.numNbrs = static_cast<std::uint32_t>(end - nbo);
             face.push_back(onPlane[i]);
         }
@@ -712,16 +769,19 @@ namespace cablenav::planning
         // edge). Vertices with exactly k tight constraints (the usual case) have k-1 keys and need
         // no rank test. Only the vertices adjacent to the cut take part: the other on-plane vertices
         // keep their edges, which all lie in old faces. Equal keys are grouped by sorting; the groups
-        // are linked in the lexicographic order of their keys. A key of k-2 halfspace indices is
-        // packed into one 64-bit integer whenever the indices fit (always for k <= 4; for k = 6 up
-        // to 65,536 halfspaces), so the sort compares plain integers; otherwise the keys are stored
+        // are linked in the lexicographic order of their keys. A key of k-2 halfspace indices and its
+        // owner are packed into one 64-bit integer whenever they fit (for k = 6: 4·12 + 16 bits, e.g.
+        // 4,096 halfspaces and 65,536 vertex slots), sorted by a radix sort; otherwise the keys are stored
         // flat and sorted with a lexicographic comparator.
         if (k_ < 2)
             return;
         Scratch &ws = scratch();
         const std::size_t r = k_ - 2;
-        const unsigned int bits = r == 0 ? 64U : static_cast<unsigned int>(64 / r);
-        const bool packable = bits >= 32 || offsets_.size() <= (std::size_t(1) << bits);
+        // packed keys: the k-2 indices of `bits` bits each, then the owner's slot in the low ownerBits
+        const unsigned int bits = std::max(1U, sizeClass(offsets_.size()));
+        const unsigned int ownerBits = std::max(1U, sizeClass(slots_.size()));
+        const unsigned int totalBits = static_cast<unsigned int>(r) * bits + ownerBits;
+        const bool packable = totalBits <= 64;
         ws.heavy.clear();
         ws.key.resize(r);
         ws.packed.clear();
@@ -732,8 +792,8 @@ namespace cablenav::planning
             {
                 std::uint64_t p = 0;
                 for (std::size_t i = 0; i < r; ++i)
-                    p = (bits >= 64 ? 0 : (p << bits)) | static_cast<std::uint64_t>(ws.key[i]);
-                ws.packed.emplace_back(p, x);
+                    p = (p << bits) | static_cast<std::uint64_t>(ws.key[i]);
+                ws.packed.push_back((p << ownerBits) | x);
             }
             else
             {
@@ -817,24 +877,27 @@ namespace cablenav::planning
         std::vector<std::uint32_t> &group = ws.group;
         if (packable)
         {
+            // lexicographic order of the keys = numeric order of the packed integers (owners ascending within a key)
             auto &keys = ws.packed;
-            std::sort(keys.begin(), keys.end());
+            radixSort(keys, totalBits, ws.radixBuf);
+            const std::uint64_t ownerMask = (std::uint64_t(1) << ownerBits) - 1;
             const std::size_t numKeys = keys.size();
             for (std::size_t lo = 0; lo < numKeys;)
             {
+                const std::uint64_t key = keys[lo] >> ownerBits;
                 std::size_t hi = lo + 1;
-                while (hi < numKeys && keys[hi].first == keys[lo].first)
+                while (hi < numKeys && (keys[hi] >> ownerBits) == key)
                     ++hi;
                 if (hi - lo == 2)
                 {
-                    if (keys[lo].second != keys[lo + 1].second)
-                        connect(keys[lo].second, keys[lo + 1].second);
+                    if (keys[lo] != keys[lo + 1])
+                        connect(keys[lo] & ownerMask, keys[lo + 1] & ownerMask);
                 }
                 else if (hi - lo > 2)
                 {
                     group.clear();
                     for (std::size_t i = lo; i < hi; ++i)
-                        group.push_back(keys[i].second);
+                        group.push_back(static_cast<std::uint32_t>(keys[i] & ownerMask));
                     linkGroup(group);
                 }
                 lo = hi;
@@ -891,22 +954,21 @@ namespace cablenav::planning
         std::size_t need = 0;
         for (const Slot &s : slots_)
             if (s.alive)
-                need += (std::size_t(1) << std::max(minTightClass_, sizeClass(s.numTight))) +
-                        (std::size_t(1) << std::max(minNbrsClass_, sizeClass(s.numNbrs)));
+                need += blockSize(classFor(s.numTight)) + blockSize(classFor(s.numNbrs));
         std::vector<std::uint32_t> pool;
         pool.reserve(need);
         for (Slot &s : slots_)
         {
             if (!s.alive)
                 continue;
-            const unsigned int tc = std::max(minTightClass_, sizeClass(s.numTight));
-            const unsigned int nc = std::max(minNbrsClass_, sizeClass(s.numNbrs));
+            const unsigned int tc = classFor(s.numTight);
+            const unsigned int nc = classFor(s.numNbrs);
             const std::uint32_t t = static_cast<std::uint32_t>(pool.size());
             pool.insert(pool.end(), pool_.begin() + s.tight, pool_.begin() + s.tight + s.numTight);
-            pool.resize(t + (std::size_t(1) << tc));
+            pool.resize(t + blockSize(tc));
             const std::uint32_t n = static_cast<std::uint32_t>(pool.size());
             pool.insert(pool.end(), pool_.begin() + s.nbrs, pool_.begin() + s.nbrs + s.numNbrs);
-            pool.resize(n + (std::size_t(1) << nc));
+            pool.resize(n + blockSize(nc));
             s.tight = t;
             s.tightClass = static_cast<std::uint8_t>(tc);
             s.nbrs = n;
@@ -915,7 +977,7 @@ namespace cablenav::planning
         pool_.swap(pool);
         std::fill(std::begin(freeBlocks_), std::end(freeBlocks_), noBlock);
         shrink(slots_);
-        shrink(coords_);
+        shrink(hot_);
         shrink(alive_);
         shrink(free_);
         shrink(heap_);
@@ -927,7 +989,7 @@ namespace cablenav::planning
 
     std::size_t Polytope::memoryBytes() const
     {
-        return bytesOf(slots_) + bytesOf(coords_) + bytesOf(pool_) + bytesOf(alive_) + bytesOf(free_) +
+        return bytesOf(slots_) + bytesOf(hot_) + bytesOf(pool_) + bytesOf(alive_) + bytesOf(free_) +
                bytesOf(heap_) + bytesOf(normals_) + bytesOf(offsets_) + bytesOf(ids_) +
                static_cast<std::size_t>(a_.size()) * sizeof(double);
     }
@@ -946,9 +1008,9 @@ namespace cablenav::planning
             ++numAlive;
             if (sv.alivePos >= alive_.size() || alive_[sv.alivePos] != v)
                 msg << "vertex " << v << ": bad alive list position\n";
-            if (sv.numTight > (std::uint32_t(1) << sv.tightClass) || sv.numNbrs > (std::uint32_t(1) << sv.nbrsClass) ||
-                sv.tight + (std::size_t(1) << sv.tightClass) > pool_.size() ||
-                sv.nbrs + (std::size_t(1) << sv.nbrsClass) > pool_.size())
+            if (sv.numTight > blockSize(sv.tightClass) || sv.numNbrs > blockSize(sv.nbrsClass) ||
+                sv.tight + blockSize(sv.tightClass) > pool_.size() ||
+                sv.nbrs + blockSize(sv.nbrsClass) > pool_.size())
             {
                 msg << "vertex " << v << ": storage block out of range\n";
                 continue;
@@ -1000,7 +1062,7 @@ namespace cablenav::planning
             if (!s.alive)
                 continue;
             for (const auto &[off, cls] : {std::make_pair(s.tight, s.tightClass), std::make_pair(s.nbrs, s.nbrsClass)})
-                for (std::size_t i = off; i < off + (std::size_t(1) << cls) && i < pool_.size(); ++i)
+                for (std::size_t i = off; i < off + blockSize(cls) && i < pool_.size(); ++i)
                     if (owner[i]++)
                         msg << "storage block at " << off << " overlaps another\n";
         }
@@ -1009,12 +1071,12 @@ namespace cablenav::planning
             std::size_t steps = 0;
             for (std::uint32_t off = freeBlocks_[c]; off != noBlock && steps <= pool_.size(); off = pool_[off], ++steps)
             {
-                if (off + (std::size_t(1) << c) > pool_.size())
+                if (off + blockSize(c) > pool_.size())
                 {
                     msg << "free block at " << off << " out of range\n";
                     break;
                 }
-                for (std::size_t i = off; i < off + (std::size_t(1) << c); ++i)
+                for (std::size_t i = off; i < off + blockSize(c); ++i)
                     if (owner[i]++)
                         msg << "free block at " << off << " overlaps another block\n";
             }

@@ -2,6 +2,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -52,8 +54,8 @@ namespace cablenav::planning
     ///
     /// Storage. Everything lives in a few flat arrays that are reused as vertices come and go (no heap
     /// allocation per vertex): the coordinates of slot v are k doubles at v·k of one array, the per-slot
-    /// bookkeeping is one small struct, the tight sets and adjacency lists are blocks of a power-of-two
-    /// capacity in one pooled array of 32-bit integers (a block moves to the next size when it fills up;
+    /// bookkeeping is one small struct, the tight sets and adjacency lists are blocks of k·2^c entries
+    /// (c = 0 for a simple vertex) in one pooled array of 32-bit integers (a block moves to the next size when it fills up;
     /// freed blocks are kept on per-size free lists), the halfspace normals are k doubles each in one array.
     /// The workspaces of clip() are shared by all polytopes of a thread; once they and the pools have grown,
     /// clip() allocates nothing. compact() gives the slack back (e.g. when a chart is closed).
@@ -169,20 +171,18 @@ namespace cablenav::planning
         bool checkInvariants(std::string *why = nullptr, bool strict = true) const;
 
     private:
-        /// per-slot bookkeeping; coordinates, tight set and neighbours live in coords_ and pool_
+        /// the per-slot bookkeeping that clip() does not touch for every visited vertex; the coordinates,
+        /// f, stamp and mark live in hot_, the tight set and neighbours in pool_
         struct Slot
         {
             double norm = 0.0;
-            double f = 0.0;               ///< a·x - b of the current clip (valid if stamp == stamp_)
-            std::uint32_t stamp = 0;      ///< clip in which f was evaluated
-            std::uint32_t mark = 0;       ///< clip in which the vertex was queued / collected
             std::uint32_t tight = 0;      ///< pool_ offset of the tight set (halfspace indices, sorted)
             std::uint32_t nbrs = 0;       ///< pool_ offset of the adjacency list
             std::uint32_t numTight = 0;
             std::uint32_t numNbrs = 0;
             std::uint32_t alivePos = 0;   ///< position in alive_
             std::uint32_t generation = 0;
-            std::uint8_t tightClass = 0;  ///< the tight block holds 2^tightClass entries
+            std::uint8_t tightClass = 0;  ///< the tight block holds k·2^tightClass entries
             std::uint8_t nbrsClass = 0;
             bool alive = false;
             bool used = false;
@@ -200,12 +200,40 @@ namespace cablenav::planning
         static constexpr std::uint32_t noBlock = 0xFFFFFFFFu;
 
         double evaluate(std::size_t v);
-        double *coords(std::size_t v) { return coords_.data() + v * k_; }
-        const double *coords(std::size_t v) const { return coords_.data() + v * k_; }
+        /// hot_ record of slot v: its k coordinates, then f = a·x - b of the current clip (valid if its stamp
+        /// is stamp_), then two 32-bit words: stamp (clip in which f was evaluated) and mark (clip in which
+        /// the vertex was queued / collected). One cache line for k = 6.
+        double *coords(std::size_t v) { return hot_.data() + v * stride_; }
+        const double *coords(std::size_t v) const { return hot_.data() + v * stride_; }
+        double &fOf(std::size_t v) { return hot_[v * stride_ + k_]; }
+        std::uint32_t stampOf(std::size_t v) const { return word(v, 0); }
+        std::uint32_t markOf(std::size_t v) const { return word(v, 1); }
+        void setStamp(std::size_t v, std::uint32_t s) { setWord(v, 0, s); }
+        void setMark(std::size_t v, std::uint32_t s) { setWord(v, 1, s); }
+        std::uint32_t word(std::size_t v, int i) const
+        {
+            std::uint32_t w;
+            std::memcpy(&w, reinterpret_cast<const char *>(hot_.data() + v * stride_ + k_ + 1) + 4 * i, 4);
+            return w;
+        }
+        void setWord(std::size_t v, int i, std::uint32_t w)
+        {
+            std::memcpy(reinterpret_cast<char *>(hot_.data() + v * stride_ + k_ + 1) + 4 * i, &w, 4);
+        }
         std::uint32_t *tightOf(const Slot &s) { return pool_.data() + s.tight; }
         const std::uint32_t *tightOf(const Slot &s) const { return pool_.data() + s.tight; }
         std::uint32_t *nbrsOf(const Slot &s) { return pool_.data() + s.nbrs; }
         const std::uint32_t *nbrsOf(const Slot &s) const { return pool_.data() + s.nbrs; }
+        /// entries of a block of class c: k·2^c (a simple vertex's tight set and adjacency fit class 0)
+        std::size_t blockSize(unsigned int c) const { return std::size_t(k_) << c; }
+        /// smallest class whose blocks hold n entries
+        unsigned int classFor(std::size_t n) const
+        {
+            unsigned int c = 0;
+            while (blockSize(c) < n)
+                ++c;
+            return c;
+        }
         std::uint32_t allocateBlock(unsigned int cls);
         void releaseBlock(std::uint32_t offset, unsigned int cls);
         void pushTight(std::size_t v, std::uint32_t h);
@@ -228,10 +256,25 @@ namespace cablenav::planning
         std::vector<int> ids_;
 
         std::vector<Slot> slots_;
-        std::vector<double> coords_;     ///< k per slot
+        /// 64-byte aligned storage for hot_ (a k = 6 record is one cache line)
+        template <class T>
+        struct LineAllocator
+        {
+            using value_type = T;
+            LineAllocator() = default;
+            template <class U>
+            LineAllocator(const LineAllocator<U> &)
+            {
+            }
+            T *allocate(std::size_t n) { return static_cast<T *>(::operator new(n * sizeof(T), std::align_val_t(64))); }
+            void deallocate(T *p, std::size_t) { ::operator delete(p, std::align_val_t(64)); }
+            bool operator==(const LineAllocator &) const { return true; }
+            bool operator!=(const LineAllocator &) const { return false; }
+        };
+        std::size_t stride_;                            ///< k + 2 doubles per slot in hot_
+        std::vector<double, LineAllocator<double>> hot_;  ///< per slot: coordinates, f, stamp and mark
         std::vector<std::uint32_t> pool_;  ///< tight-set and adjacency blocks
         std::uint32_t freeBlocks_[numClasses];  ///< per size class: first free block (linked through its first entry)
-        unsigned int minTightClass_ = 0, minNbrsClass_ = 0;
         std::vector<std::uint32_t> alive_;
         std::vector<std::uint32_t> free_;
         std::size_t hint_ = 0;
