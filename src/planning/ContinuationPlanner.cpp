@@ -427,7 +427,7 @@ namespace cablenav::planning
             return false;
         std::size_t v;
         if (!c.P->findOpenVertex(c.r, v))
-            return false;
+            return c.P->compact(), false;  // closed: the polytope gives its storage slack back
         plane_ = c.P->vertex(v);
         plane_ *= c.r / plane_.norm();
 
