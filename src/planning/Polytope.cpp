@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -106,12 +105,11 @@ namespace cablenav::planning
             }
         }
 
-        /// a rank test of a fixed number of rows, kept so that it allocates only once
-        struct RankWork
-        {
-            Eigen::MatrixXd m;
-            Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
-        };
+        /// rank tests of up to maxRankRows normals: fixed-capacity matrices on the stack (no heap allocation), and
+        /// not ColPivHouseholderQR<MatrixXd>, whose instances libompl exports (docs/decisions.md, libompl's Eigen
+        /// instances)
+        constexpr int maxRankRows = 48;
+        using RankMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, maxRankRows, 20>;
 
         /// the workspaces of clip(), shared by the polytopes of a thread (clip() is not re-entrant)
         struct Scratch
@@ -122,7 +120,6 @@ namespace cablenav::planning
             std::vector<int> keyBuf, key, test;  ///< linkNewFace: the (k-2)-keys, flat (unpackable case)
             std::vector<std::uint32_t> keyOwner, keyOrder, group;
             std::vector<std::size_t> comb;
-            std::vector<std::unique_ptr<RankWork>> rank;  ///< by number of rows
         };
 
         Scratch &scratch()
@@ -496,20 +493,25 @@ namespace cablenav::planning
     {
         if (n == 0)
             return 0;
-        // one workspace per row count, so that the same sizes never allocate twice
-        auto &works = scratch().rank;
-        if (works.size() <= n)
-            works.resize(n + 1);
-        if (!works[n])
-            works[n] = std::make_unique<RankWork>();
-        RankWork &w = *works[n];
-        w.m.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(k_));
+        auto normal = [&](std::size_t i) {
+            return Eigen::Map<const Eigen::VectorXd>(normals_.data() + std::size_t(halfspaces[i]) * k_, k_).transpose();
+        };
+        if (n <= static_cast<std::size_t>(maxRankRows))
+        {
+            RankMatrix m(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(k_));
+            for (std::size_t i = 0; i < n; ++i)
+                m.row(static_cast<Eigen::Index>(i)) = normal(i);
+            Eigen::ColPivHouseholderQR<RankMatrix> qr(m);
+            qr.setThreshold(rankThreshold);
+            return static_cast<int>(qr.rank());
+        }
+        // a very degenerate vertex: heap matrices (rare)
+        Eigen::MatrixXd m(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(k_));
         for (std::size_t i = 0; i < n; ++i)
-            w.m.row(static_cast<Eigen::Index>(i)) =
-                Eigen::Map<const Eigen::VectorXd>(normals_.data() + std::size_t(halfspaces[i]) * k_, k_).transpose();
-        w.qr.compute(w.m);
-        w.qr.setThreshold(rankThreshold);
-        return static_cast<int>(w.qr.rank());
+            m.row(static_cast<Eigen::Index>(i)) = normal(i);
+        Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(m);
+        qr.setThreshold(rankThreshold);
+        return static_cast<int>(qr.rank());
     }
 
     std::size_t Polytope::startVertex()
