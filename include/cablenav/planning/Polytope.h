@@ -19,7 +19,7 @@ namespace cablenav::planning
     /// ends of its edges). A clip costs in proportion to the vertices it touches: a greedy walk on
     /// the vertex graph that increases a·s - b finds an outside vertex (or proves there is none),
     /// a graph search collects the connected set of outside vertices, new vertices are made on the
-    /// edges leaving that set, and the edges of the new face are found with a hash map keyed on
+    /// edges leaving that set, and the edges of the new face are found by sorting keys made of
     /// shared constraints. Nothing scans all vertices.
     ///
     /// Box faces (created by the constructor), for coordinate i = 0..k-1:
@@ -53,12 +53,13 @@ namespace cablenav::planning
     /// eps / sin(angle) from the exact crossing of an edge nearly parallel to that plane.
     ///
     /// Storage. Everything lives in a few flat arrays that are reused as vertices come and go (no heap
-    /// allocation per vertex): the coordinates of slot v are k doubles at v·k of one array, the per-slot
-    /// bookkeeping is one small struct, the tight sets and adjacency lists are blocks of k·2^c entries
-    /// (c = 0 for a simple vertex) in one pooled array of 32-bit integers (a block moves to the next size when it fills up;
-    /// freed blocks are kept on per-size free lists), the halfspace normals are k doubles each in one array.
-    /// The workspaces of clip() are shared by all polytopes of a thread; once they and the pools have grown,
-    /// clip() allocates nothing. compact() gives the slack back (e.g. when a chart is closed).
+    /// allocation per vertex): per slot one 64-byte-aligned record of k + 2 doubles (coordinates, the value
+    /// of the clip in progress, two stamp words) and one small struct; the tight sets and adjacency lists
+    /// are blocks of k·2^c 32-bit entries (c = 0 for a simple vertex) in one pooled array (a full block
+    /// moves to the next size; freed blocks are kept on per-size free lists); the halfspace normals are
+    /// k doubles each in one array. The workspaces of clip() are shared by the polytopes of a thread.
+    /// clip() allocates only when one of the polytope's arrays must grow (amortised, by doubling);
+    /// compact() gives the slack back (e.g. when a chart is closed).
     ///
     /// Ids. Vertex ids are slot indices: an id is stable until the vertex is cut; after that the slot
     /// may be reused by a vertex created by a later clip (check isVertex() before using a stored id
