@@ -2,6 +2,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -17,7 +19,7 @@ namespace cablenav::planning
     /// ends of its edges). A clip costs in proportion to the vertices it touches: a greedy walk on
     /// the vertex graph that increases a·s - b finds an outside vertex (or proves there is none),
     /// a graph search collects the connected set of outside vertices, new vertices are made on the
-    /// edges leaving that set, and the edges of the new face are found with a hash map keyed on
+    /// edges leaving that set, and the edges of the new face are found by sorting keys made of
     /// shared constraints. Nothing scans all vertices.
     ///
     /// Box faces (created by the constructor), for coordinate i = 0..k-1:
@@ -49,6 +51,15 @@ namespace cablenav::planning
     /// stays symmetric and connected), so the rank rule above then holds as "rank >= k - 1". Every
     /// vertex satisfies every halfspace within eps, and a vertex kept on a plane can lie up to about
     /// eps / sin(angle) from the exact crossing of an edge nearly parallel to that plane.
+    ///
+    /// Storage. Everything lives in a few flat arrays that are reused as vertices come and go (no heap
+    /// allocation per vertex): per slot one 64-byte-aligned record of k + 2 doubles (coordinates, the value
+    /// of the clip in progress, two stamp words) and one small struct; the tight sets and adjacency lists
+    /// are blocks of k·2^c 32-bit entries (c = 0 for a simple vertex) in one pooled array (a full block
+    /// moves to the next size; freed blocks are kept on per-size free lists); the halfspace normals are
+    /// k doubles each in one array. The workspaces of clip() are shared by the polytopes of a thread.
+    /// clip() allocates only when one of the polytope's arrays must grow (amortised, by doubling);
+    /// compact() gives the slack back (e.g. when a chart is closed).
     ///
     /// Ids. Vertex ids are slot indices: an id is stable until the vertex is cut; after that the slot
     /// may be reused by a vertex created by a later clip (check isVertex() before using a stored id
@@ -89,19 +100,20 @@ namespace cablenav::planning
         /// \brief true if id is the id of a live vertex.
         bool isVertex(std::size_t id) const;
 
-        /// \brief Coordinates of a live vertex.
-        const Eigen::VectorXd &vertex(std::size_t id) const;
+        /// \brief Coordinates of a live vertex (a view into the polytope's storage, valid until the next
+        /// clip() or compact()).
+        Eigen::Map<const Eigen::VectorXd> vertex(std::size_t id) const;
 
         /// \brief Ids of the halfspaces tight at a live vertex, sorted ascending (at least k of them;
-        /// more at a degenerate vertex).
-        const std::vector<int> &tightSet(std::size_t id) const;
+        /// more at a degenerate vertex). A copy.
+        std::vector<int> tightSet(std::size_t id) const;
 
         /// \brief Indices (into the halfspace list, sorted ascending) of the halfspaces tight at a
-        /// live vertex; unlike tightSet() these are unique even if ids repeat.
-        const std::vector<int> &tightHalfspaces(std::size_t id) const;
+        /// live vertex; unlike tightSet() these are unique even if ids repeat. A copy.
+        std::vector<int> tightHalfspaces(std::size_t id) const;
 
-        /// \brief Adjacent vertices of a live vertex (the other ends of its edges).
-        const std::vector<std::size_t> &neighbours(std::size_t id) const;
+        /// \brief Adjacent vertices of a live vertex (the other ends of its edges). A copy.
+        std::vector<std::size_t> neighbours(std::size_t id) const;
 
         /// \brief true if n_i·s - d_i <= tol for every recorded halfspace, box faces included
         /// (normalised halfspaces, so tol is a distance).
@@ -110,8 +122,9 @@ namespace cablenav::planning
         /// \brief Number of recorded halfspaces: the 2k box faces and one per clip() call.
         std::size_t numHalfspaces() const;
 
-        /// \brief Unit normal n_i of halfspace i (zero for a clip() by a == 0).
-        const Eigen::VectorXd &halfspaceNormal(std::size_t i) const;
+        /// \brief Unit normal n_i of halfspace i (zero for a clip() by a == 0); a view valid until the
+        /// next clip() or compact(). Throws std::out_of_range if i >= numHalfspaces().
+        Eigen::Map<const Eigen::VectorXd> halfspaceNormal(std::size_t i) const;
 
         /// \brief Offset d_i of halfspace i (n_i·s <= d_i).
         double halfspaceOffset(std::size_t i) const;
@@ -137,6 +150,19 @@ namespace cablenav::planning
         /// vertices created) done by the last clip(): a work count, not a time.
         std::size_t lastClipWork() const;
 
+        /// \brief Gives back the storage slack: the pooled tight sets and adjacency lists are repacked
+        /// into blocks of the smallest size that fits (the free blocks are dropped) and every array is
+        /// shrunk to its size. Nothing observable changes: vertex ids, coordinates, tight sets,
+        /// adjacency, used marks, the open-vertex order and the results of every later call are those
+        /// without compact() (the polytope stays fully usable; a later clip() grows the arrays again).
+        /// Free slots are kept (the ids of later vertices depend on them). Cheap if nothing changed since
+        /// the last compact(). Meant for a chart that was closed (findOpenVertex() false).
+        void compact();
+
+        /// \brief Heap memory held by this polytope in bytes (capacities of its arrays, not counting the
+        /// clip() workspaces shared by the polytopes of a thread).
+        std::size_t memoryBytes() const;
+
         /// \brief Full consistency check for tests and debugging (scans everything, O(n·m·k)):
         /// every vertex satisfies all halfspaces and those in its tight set (within 100·eps), its
         /// tight set has rank k, adjacency is symmetric and every edge's shared tight constraints
@@ -146,18 +172,19 @@ namespace cablenav::planning
         bool checkInvariants(std::string *why = nullptr, bool strict = true) const;
 
     private:
-        struct Vertex
+        /// the per-slot bookkeeping that clip() does not touch for every visited vertex; the coordinates,
+        /// f, stamp and mark live in hot_, the tight set and neighbours in pool_
+        struct Slot
         {
-            Eigen::VectorXd x;
-            std::vector<int> tight;     ///< halfspace indices, sorted
-            std::vector<int> tightIds;  ///< the caller's ids of tight, sorted
-            std::vector<std::size_t> nbrs;
             double norm = 0.0;
-            double f = 0.0;              ///< a·x - b of the current clip (valid if stamp == stamp_)
-            std::uint64_t stamp = 0;     ///< clip in which f was evaluated
-            std::uint64_t mark = 0;      ///< clip in which the vertex was queued / collected
-            std::size_t alivePos = 0;    ///< position in alive_
+            std::uint32_t tight = 0;      ///< pool_ offset of the tight set (halfspace indices, sorted)
+            std::uint32_t nbrs = 0;       ///< pool_ offset of the adjacency list
+            std::uint32_t numTight = 0;
+            std::uint32_t numNbrs = 0;
+            std::uint32_t alivePos = 0;   ///< position in alive_
             std::uint32_t generation = 0;
+            std::uint8_t tightClass = 0;  ///< the tight block holds k·2^tightClass entries
+            std::uint8_t nbrsClass = 0;
             bool alive = false;
             bool used = false;
         };
@@ -165,44 +192,99 @@ namespace cablenav::planning
         struct HeapEntry
         {
             double norm;
-            std::size_t id;
+            std::uint32_t id;
             std::uint32_t generation;
             bool operator<(const HeapEntry &o) const { return norm < o.norm; }
         };
 
+        static constexpr unsigned int numClasses = 32;
+        static constexpr std::uint32_t noBlock = 0xFFFFFFFFu;
+
         double evaluate(std::size_t v);
+        /// hot_ record of slot v: its k coordinates, then f = a·x - b of the current clip (valid if its stamp
+        /// is stamp_), then two 32-bit words: stamp (clip in which f was evaluated) and mark (clip in which
+        /// the vertex was queued / collected). One cache line for k = 6.
+        double *coords(std::size_t v) { return hot_.data() + v * stride_; }
+        const double *coords(std::size_t v) const { return hot_.data() + v * stride_; }
+        double &fOf(std::size_t v) { return hot_[v * stride_ + k_]; }
+        std::uint32_t stampOf(std::size_t v) const { return word(v, 0); }
+        std::uint32_t markOf(std::size_t v) const { return word(v, 1); }
+        void setStamp(std::size_t v, std::uint32_t s) { setWord(v, 0, s); }
+        void setMark(std::size_t v, std::uint32_t s) { setWord(v, 1, s); }
+        std::uint32_t word(std::size_t v, int i) const
+        {
+            std::uint32_t w;
+            std::memcpy(&w, reinterpret_cast<const char *>(hot_.data() + v * stride_ + k_ + 1) + 4 * i, 4);
+            return w;
+        }
+        void setWord(std::size_t v, int i, std::uint32_t w)
+        {
+            std::memcpy(reinterpret_cast<char *>(hot_.data() + v * stride_ + k_ + 1) + 4 * i, &w, 4);
+        }
+        std::uint32_t *tightOf(const Slot &s) { return pool_.data() + s.tight; }
+        const std::uint32_t *tightOf(const Slot &s) const { return pool_.data() + s.tight; }
+        std::uint32_t *nbrsOf(const Slot &s) { return pool_.data() + s.nbrs; }
+        const std::uint32_t *nbrsOf(const Slot &s) const { return pool_.data() + s.nbrs; }
+        /// entries of a block of class c: k·2^c (a simple vertex's tight set and adjacency fit class 0)
+        std::size_t blockSize(unsigned int c) const { return std::size_t(k_) << c; }
+        /// smallest class whose blocks hold n entries
+        unsigned int classFor(std::size_t n) const
+        {
+            unsigned int c = 0;
+            while (blockSize(c) < n)
+                ++c;
+            return c;
+        }
+        std::uint32_t allocateBlock(unsigned int cls);
+        void releaseBlock(std::uint32_t offset, unsigned int cls);
+        void pushTight(std::size_t v, std::uint32_t h);
+        void pushNbr(std::size_t v, std::uint32_t w);
         std::size_t allocateVertex();
         void freeVertex(std::size_t v);
         void clearVertices();
         void pushHeap(std::size_t v);
         void connect(std::size_t x, std::size_t y);
         void addTight(std::size_t v, int h);
-        int rank(const std::vector<int> &halfspaces) const;
-        void linkNewFace(const std::vector<std::size_t> &faceVertices, int h);
+        int rank(const std::uint32_t *halfspaces, std::size_t n) const;
+        void linkNewFace(const std::vector<std::uint32_t> &faceVertices, int h);
         std::size_t startVertex();
-        const Vertex &live(std::size_t id) const;
+        const Slot &live(std::size_t id) const;
 
         unsigned int k_;
         double tol_;
-        std::vector<Eigen::VectorXd> normals_;
+        std::vector<double> normals_;  ///< k per halfspace
         std::vector<double> offsets_;
         std::vector<int> ids_;
 
-        std::vector<Vertex> vertices_;
-        std::vector<std::size_t> alive_;
-        std::vector<std::size_t> free_;
+        std::vector<Slot> slots_;
+        /// 64-byte aligned storage for hot_ (a k = 6 record is one cache line)
+        template <class T>
+        struct LineAllocator
+        {
+            using value_type = T;
+            LineAllocator() = default;
+            template <class U>
+            LineAllocator(const LineAllocator<U> &)
+            {
+            }
+            T *allocate(std::size_t n) { return static_cast<T *>(::operator new(n * sizeof(T), std::align_val_t(64))); }
+            void deallocate(T *p, std::size_t) { ::operator delete(p, std::align_val_t(64)); }
+            bool operator==(const LineAllocator &) const { return true; }
+            bool operator!=(const LineAllocator &) const { return false; }
+        };
+        std::size_t stride_;                            ///< k + 2 doubles per slot in hot_
+        std::vector<double, LineAllocator<double>> hot_;  ///< per slot: coordinates, f, stamp and mark
+        std::vector<std::uint32_t> pool_;  ///< tight-set and adjacency blocks
+        std::uint32_t freeBlocks_[numClasses];  ///< per size class: first free block (linked through its first entry)
+        std::vector<std::uint32_t> alive_;
+        std::vector<std::uint32_t> free_;
         std::size_t hint_ = 0;
-        std::uint64_t stamp_ = 0;
+        std::uint32_t stamp_ = 0;
         std::size_t work_ = 0;
+        bool compact_ = false;  ///< nothing changed since the last compact()
         Eigen::VectorXd a_;  ///< normal of the clip in progress
         double b_ = 0.0;     ///< offset of the clip in progress
 
         mutable std::vector<HeapEntry> heap_;
-
-        // clip() workspaces, reused so that a clip allocates nothing once they have grown
-        std::vector<std::size_t> outside_, onPlane_, face_, heavy_, on_;
-        std::vector<std::pair<std::size_t, std::size_t>> crossing_;
-        std::vector<int> keyBuf_, key_, test_, common_;   ///< linkNewFace: the (k-2)-keys, flat
-        std::vector<std::size_t> keyOwner_, keyOrder_, group_, comb_;
     };
 }  // namespace cablenav::planning
