@@ -26,14 +26,32 @@ namespace
 {
     std::atomic<bool> countMallocs{false};
     std::atomic<long> mallocCount{0};
+
+    void countOne()
+    {
+        if (countMallocs.load(std::memory_order_relaxed))
+            mallocCount.fetch_add(1, std::memory_order_relaxed);
+    }
 }  // namespace
+#if defined(__SANITIZE_ADDRESS__)
+// `make test-sanitize`: a malloc of our own would run (instrumented) before ASan has mapped its shadow memory, and its
+// blocks would come from glibc while ASan frees them; the count comes from ASan's allocator hook instead (it sees
+// every malloc and operator new too)
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*onMalloc)(const volatile void *, std::size_t),
+                                                         void (*onFree)(const volatile void *));
+namespace
+{
+    const int mallocHookInstalled = __sanitizer_install_malloc_and_free_hooks(
+        [](const volatile void *, std::size_t) { countOne(); }, nullptr);
+}  // namespace
+#else
 extern "C" void *__libc_malloc(std::size_t);
 extern "C" void *malloc(std::size_t n)
 {
-    if (countMallocs.load(std::memory_order_relaxed))
-        mallocCount.fetch_add(1, std::memory_order_relaxed);
+    countOne();
     return __libc_malloc(n);
 }
+#endif
 
 using namespace cablenav;
 using namespace cablenav::model;
@@ -687,6 +705,9 @@ TEST(FullConstraint, FunctionAndJacobianDoNotAllocate)
         const Eigen::VectorXd &x = xs.front();
         c.full->function(x, f);  // warm up
         c.full->jacobian(x, j);
+#if defined(__SANITIZE_ADDRESS__)
+        ASSERT_NE(mallocHookInstalled, 0) << "ASan refused the allocation hook";
+#endif
         mallocCount = 0;
         countMallocs = true;
         c.full->function(x, f);
