@@ -445,6 +445,113 @@ TEST(ContinuationInfeasible, ChildWhoseMotionFromItsParentFailsIsExpandedAndConn
             << "segment " << k;
 }
 
+namespace
+{
+    /// a thin wall (zero thickness) on the plane x = 0.04 of R^3, for y > 0.7 and |z| < 0.3: it stands between the
+    /// goal (0, 1, 0) of the unit sphere and the side the search comes from (the start (1, 0, 0))
+    struct GoalWall
+    {
+        static constexpr double x = 0.04, yMin = 0.7, halfWidth = 0.3;
+
+        static bool inPatch(const Eigen::VectorXd &p)
+        {
+            return p[1] > yMin && std::abs(p[2]) < halfWidth;
+        }
+        /// the motion validator: the straight segment a-b does not cross the wall
+        static bool motionValid(const Eigen::VectorXd &a, const Eigen::VectorXd &b)
+        {
+            const double da = a[0] - x, db = b[0] - x;
+            if (da * db > 0 || da == db)
+                return true;
+            const double t = da / (da - db);
+            return !inPatch(a + t * (b - a));
+        }
+        /// an independent dense check of a segment: points every 1e-4 along it, none of two consecutive ones on
+        /// opposite sides of the plane with a point of the patch between them
+        static bool denseCrosses(const Eigen::VectorXd &a, const Eigen::VectorXd &b)
+        {
+            const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 1e-4)));
+            Eigen::VectorXd prev = a;
+            for (int i = 1; i <= steps; ++i)
+            {
+                const Eigen::VectorXd p = a + (b - a) * (static_cast<double>(i) / steps);
+                if ((prev[0] - x) * (p[0] - x) <= 0 && (prev[0] != x || p[0] != x) && inPatch(0.5 * (prev + p)))
+                    return true;
+                prev = p;
+            }
+            return false;
+        }
+    };
+
+    /// chart i's ball holds x (the planner's test: tangent distance <= r, distance off the tangent plane <= epsilon),
+    /// with the sphere's tangent plane at the centre
+    bool sphereChartCovers(const ContinuationPlanner &p, std::size_t i, const Eigen::VectorXd &x)
+    {
+        const auto info = p.chartInfo(i);
+        if (info.frontier)
+            return false;
+        const Eigen::VectorXd n = info.centre.normalized(), d = x - info.centre;
+        const double normal = d.dot(n);
+        return (d - normal * n).norm() <= info.radius && std::abs(normal) <= p.getEpsilon();
+    }
+
+    void expectPathAvoidsTheWall(const og::PathGeometric &path, const Eigen::VectorXd &start,
+                                 const Eigen::VectorXd &goal)
+    {
+        ASSERT_GE(path.getStateCount(), 2u);
+        EXPECT_LT((PredicateMotionValidator::vec(path.getState(0)) - start).norm(), 1e-9);
+        EXPECT_LT((PredicateMotionValidator::vec(path.getState(path.getStateCount() - 1)) - goal).norm(), 1e-9);
+        for (std::size_t k = 1; k < path.getStateCount(); ++k)
+            EXPECT_FALSE(GoalWall::denseCrosses(PredicateMotionValidator::vec(path.getState(k - 1)),
+                                                PredicateMotionValidator::vec(path.getState(k))))
+                << "segment " << k << " of " << path.getStateCount() - 1 << " goes through the wall";
+    }
+}  // namespace
+
+TEST(ContinuationGoal, CoveringChartWhoseMotionToTheGoalIsInvalidIsNotTheConnection)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    // the first chart whose ball covers the goal lies on the start's side of the wall: the goal may only be joined
+    // from a chart behind the wall, reached around its ends (continuation.md: the goal test, then "join the goal")
+    const Eigen::VectorXd none;
+    const Eigen::Vector3d start(1, 0, 0), goal(0, 1, 0);
+    auto t = makeTextbook(std::make_shared<SphereConstraint>(3), start, goal, 0.1, none, none, GoalWall::motionValid);
+    for (const auto &[a, b] : {std::pair{start, goal}, std::pair{goal, start}})
+    {
+        SCOPED_TRACE(a[0] == 1 ? "first query" : "second query, on the reused atlas, back from the goal");
+        if (a[0] != 1)
+        {
+            // the reverse query: its start, the old goal, is covered by charts of both sides of the wall
+            ob::ScopedState<> s(t.space), g(t.space);
+            s->as<ob::ConstrainedStateSpace::StateType>()->copy(a);
+            g->as<ob::ConstrainedStateSpace::StateType>()->copy(b);
+            t.ss->getProblemDefinition()->clearSolutionPaths();
+            t.ss->setStartAndGoalStates(s, g);
+            t.planner->clearQuery();
+        }
+        ASSERT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(120.0)), ob::PlannerStatus::EXACT_SOLUTION)
+            << t.planner->lastMessage();
+        expectPathAvoidsTheWall(t.ss->getSolutionPath(), a, b);
+    }
+    // the case is the one named: the first chart made whose ball covers the goal has an invalid motion to it, and a
+    // later one has a valid motion
+    int first = -1, valid = -1;
+    for (std::size_t i = 0; i < t.planner->chartCount(); ++i)
+        if (sphereChartCovers(*t.planner, i, goal))
+        {
+            const bool ok = GoalWall::motionValid(t.planner->chartInfo(i).centre, goal);
+            if (first < 0)
+            {
+                first = static_cast<int>(i);
+                EXPECT_FALSE(ok) << "chart " << i << " covers the goal with a valid motion: the wall is not tested";
+            }
+            if (ok && valid < 0)
+                valid = static_cast<int>(i);
+        }
+    EXPECT_GE(first, 0);
+    EXPECT_GT(valid, first);
+}
+
 TEST(PaperClearance, InfeasibleOnlyBecauseOfTheClearance)
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
