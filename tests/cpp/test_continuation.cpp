@@ -516,22 +516,11 @@ TEST(ContinuationGoal, CoveringChartWhoseMotionToTheGoalIsInvalidIsNotTheConnect
     const Eigen::VectorXd none;
     const Eigen::Vector3d start(1, 0, 0), goal(0, 1, 0);
     auto t = makeTextbook(std::make_shared<SphereConstraint>(3), start, goal, 0.1, none, none, GoalWall::motionValid);
-    for (const auto &[a, b] : {std::pair{start, goal}, std::pair{goal, start}})
+    ASSERT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(120.0)), ob::PlannerStatus::EXACT_SOLUTION)
+        << t.planner->lastMessage();
     {
-        SCOPED_TRACE(a[0] == 1 ? "first query" : "second query, on the reused atlas, back from the goal");
-        if (a[0] != 1)
-        {
-            // the reverse query: its start, the old goal, is covered by charts of both sides of the wall
-            ob::ScopedState<> s(t.space), g(t.space);
-            s->as<ob::ConstrainedStateSpace::StateType>()->copy(a);
-            g->as<ob::ConstrainedStateSpace::StateType>()->copy(b);
-            t.ss->getProblemDefinition()->clearSolutionPaths();
-            t.ss->setStartAndGoalStates(s, g);
-            t.planner->clearQuery();
-        }
-        ASSERT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(120.0)), ob::PlannerStatus::EXACT_SOLUTION)
-            << t.planner->lastMessage();
-        expectPathAvoidsTheWall(t.ss->getSolutionPath(), a, b);
+        SCOPED_TRACE("first query");
+        expectPathAvoidsTheWall(t.ss->getSolutionPath(), start, goal);
     }
     // the case is the one named: the first chart made whose ball covers the goal has an invalid motion to it, and a
     // later one has a valid motion
@@ -550,6 +539,41 @@ TEST(ContinuationGoal, CoveringChartWhoseMotionToTheGoalIsInvalidIsNotTheConnect
         }
     EXPECT_GE(first, 0);
     EXPECT_GT(valid, first);
+
+    // on the reused atlas (multi-query: a covered goal is answered from the charts already made): a point behind the
+    // wall whose nearest covering chart is before it, and which a chart behind it covers too
+    Eigen::VectorXd behind;
+    for (double z = -0.25; z <= 0.25 && behind.size() == 0; z += 0.01)
+        for (double x = GoalWall::x - 0.001; x >= -0.08 && behind.size() == 0; x -= 0.004)
+        {
+            const Eigen::Vector3d p(x, std::sqrt(1 - x * x - z * z), z);
+            int nearest = -1;
+            bool someValid = false;
+            for (std::size_t i = 0; i < t.planner->chartCount(); ++i)
+                if (sphereChartCovers(*t.planner, i, p))
+                {
+                    const Eigen::VectorXd &c = t.planner->chartInfo(i).centre;
+                    someValid = someValid || GoalWall::motionValid(c, p);
+                    if (nearest < 0 || (c - p).norm() < (t.planner->chartInfo(nearest).centre - p).norm())
+                        nearest = static_cast<int>(i);
+                }
+            if (nearest >= 0 && someValid && !GoalWall::motionValid(t.planner->chartInfo(nearest).centre, p))
+                behind = p;
+        }
+    ASSERT_EQ(behind.size(), 3) << "no point behind the wall whose nearest covering chart is before it";
+    for (const auto &[a, b] : {std::pair<Eigen::VectorXd, Eigen::VectorXd>{start, behind}, {behind, start}})
+    {
+        SCOPED_TRACE(a[0] == 1 ? "second query, to the point behind the wall" : "third query, back from it");
+        ob::ScopedState<> s(t.space), g(t.space);
+        s->as<ob::ConstrainedStateSpace::StateType>()->copy(a);
+        g->as<ob::ConstrainedStateSpace::StateType>()->copy(b);
+        t.ss->getProblemDefinition()->clearSolutionPaths();
+        t.ss->setStartAndGoalStates(s, g);
+        t.planner->clearQuery();
+        ASSERT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(120.0)), ob::PlannerStatus::EXACT_SOLUTION)
+            << t.planner->lastMessage();
+        expectPathAvoidsTheWall(t.ss->getSolutionPath(), a, b);
+    }
 }
 
 TEST(PaperClearance, InfeasibleOnlyBecauseOfTheClearance)
