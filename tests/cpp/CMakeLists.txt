@@ -1,11 +1,19 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# seconds per test; the sanitizer build (`make test-sanitize`) runs the searches 5-15 times slower and scales their
+# time limits by test::searchLimitFactor (TestUtil.h)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  set(CABLENAV_TEST_TIMEOUT 3600)
+else()
+  set(CABLENAV_TEST_TIMEOUT 600)
+endif()
+
 function(cablenav_add_test name)
   add_executable(${name} ${name}.cpp ${ARGN})
   target_link_libraries(${name} PRIVATE ${CABLENAV_TEST_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE CABLENAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${CABLENAV_TEST_TIMEOUT})
 endfunction()
 
 set(CABLENAV_TEST_LIBS cablenav_problem)

@@ -11,6 +11,16 @@
 
 namespace cablenav::test
 {
+    /// \brief Factor on the time limits (s) of searches a test expects to end by themselves (a solution, a proof):
+    /// limits that bound the work, not measured times. Under AddressSanitizer (`make test-sanitize`: -O1,
+    /// instrumented) those searches ran 5-15 times slower than in the RelWithDebInfo build (README: Reliability),
+    /// and a bound that the normal build leaves unused was reached.
+#if defined(__SANITIZE_ADDRESS__)
+    constexpr double searchLimitFactor = 8;
+#else
+    constexpr double searchLimitFactor = 1;
+#endif
+
     inline std::string problemPath(const std::string &name)
     {
         return std::string(CABLENAV_SOURCE_DIR) + "/benchmarks/problems/" + name + ".cfg";

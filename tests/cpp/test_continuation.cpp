@@ -274,7 +274,7 @@ namespace
         problem::seedRandom(7);
         // the searches themselves: the det J certificate (test_precheck.cpp) would answer robot1_nopath first
         problem::PlanningContext ctx(test::loadPaperProblem(name), spec, {{"precheck", "false"}});
-        return problem::solve(ctx, limit);
+        return problem::solve(ctx, test::searchLimitFactor * limit);
     }
 }  // namespace
 

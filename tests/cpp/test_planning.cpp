@@ -19,7 +19,7 @@ namespace
         ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
         seedRandom(3);
         PlanningContext ctx(pb, spec, params);
-        return solve(ctx, limit);
+        return solve(ctx, test::searchLimitFactor * limit);
     }
 
     std::string errorOf(const Problem &pb, const std::string &spec, const ParamMap &params = {})

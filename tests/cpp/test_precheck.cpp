@@ -217,7 +217,7 @@ TEST(Precheck, TheParameterTurnsItOffAndSameSignQueriesSearch)
     EXPECT_NE(off.status, "Infeasible");  // RRTConnect cannot prove anything: it searched until the limit
     EXPECT_THROW(PlanningContext(nopath, "atlas-astar", {{"precheck", "maybe"}}), InputError);
     // a query with the same sign is searched (and solved) with the pre-check on
-    const auto same = plan(test::loadPaperProblem("robot1_qs2_qg"), "rrtconnect:atlas", 10.0);
+    const auto same = plan(test::loadPaperProblem("robot1_qs2_qg"), "rrtconnect:atlas", test::searchLimitFactor * 10.0);
     EXPECT_FALSE(same.certificate);
     EXPECT_TRUE(same.solved && same.verified) << same.status;
 }
