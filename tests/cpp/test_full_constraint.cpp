@@ -41,8 +41,9 @@ extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*onMalloc)(const 
                                                          void (*onFree)(const volatile void *));
 namespace
 {
+    // (both hooks must be given: ASan refuses a null one)
     const int mallocHookInstalled = __sanitizer_install_malloc_and_free_hooks(
-        [](const volatile void *, std::size_t) { countOne(); }, nullptr);
+        [](const volatile void *, std::size_t) { countOne(); }, [](const volatile void *) {});
 }  // namespace
 #else
 extern "C" void *__libc_malloc(std::size_t);
