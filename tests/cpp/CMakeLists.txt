@@ -4,7 +4,7 @@ include(GoogleTest)
 # seconds per test; the sanitizer build (`make test-sanitize`) runs the searches 5-15 times slower and scales their
 # time limits by test::searchLimitFactor (TestUtil.h)
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
-  set(CABLENAV_TEST_TIMEOUT 3600)
+  set(CABLENAV_TEST_TIMEOUT 7200)
 else()
   set(CABLENAV_TEST_TIMEOUT 600)
 endif()

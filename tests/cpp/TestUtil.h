@@ -14,9 +14,10 @@ namespace cablenav::test
     /// \brief Factor on the time limits (s) of searches a test expects to end by themselves (a solution, a proof):
     /// limits that bound the work, not measured times. Under AddressSanitizer (`make test-sanitize`: -O1,
     /// instrumented) those searches ran 5-15 times slower than in the RelWithDebInfo build (README: Reliability),
-    /// and a bound that the normal build leaves unused was reached.
+    /// and a bound that the normal build leaves unused was reached; 8 was not enough for two of them on the shared,
+    /// loaded machine (the limits are wall-clock time).
 #if defined(__SANITIZE_ADDRESS__)
-    constexpr double searchLimitFactor = 8;
+    constexpr double searchLimitFactor = 20;
 #else
     constexpr double searchLimitFactor = 1;
 #endif
