@@ -315,6 +315,10 @@ namespace cablenav::problem
                                 goals->getState(k)->as<ob::AtlasStateSpace::StateType>()->setChart(nullptr);
                     }
                     planner->clear();
+                    // set up again here, before OMPL starts the run's progress-property thread: BIT*'s clear()
+                    // drops its sample set and its solve() would rebuild it while that thread reads its size
+                    // (a null dereference in BITstar::ImplicitGraph::numSamples under `make stress-sanitize`)
+                    planner->setup();
                 });
                 bench.setPostRunEvent([&](const ob::PlannerPtr &planner, ompl::tools::Benchmark::RunProperties &run) {
                     ++runIndex;
