@@ -80,7 +80,8 @@ bench: python cpp
 
 # --- reliability (README: Reliability) -------------------------------------------------------------------------
 # the C++ library, its tests and the benchmark runner under AddressSanitizer + UBSan (build/asan, -O1), then one
-# short run of every planner (benchmarks/sanitize/every_planner.cfg); any report ends the run with an error
+# short run of every planner (benchmarks/sanitize/every_planner.cfg); any report ends the run with an error.
+# Not in CI (measured on 2 shared cores: build about 24 min, ctest 648 s, every_planner 189 s; README: Reliability)
 ASAN_BUILD := build/asan
 SANITIZE := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 SANITIZE_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1 \
@@ -100,8 +101,10 @@ test-sanitize: asan
 	  --output $(ASAN_BUILD)/every_planner
 
 # repeated consecutive runs of every Table 1 row and planner under the sanitizers (STRESS_RUNS runs of
-# STRESS_LIMIT s each; the report's numbers: 20 runs of 0.3 s)
-STRESS_RUNS ?= 20
+# STRESS_LIMIT s each), logs in build/asan/stress. Measured (README: Reliability): 50 runs of 0.3 s of each of the
+# 13 rows x 10 planners (6,500 runs, 87 min of wall time with the last rows in parallel processes): one crash, in
+# BIT*'s progress thread (fixed in src/problem/Benchmark.cpp), otherwise no ASan, UBSan or LSan report
+STRESS_RUNS ?= 50
 STRESS_LIMIT ?= 0.3
 stress-sanitize: asan
 	rm -rf $(ASAN_BUILD)/stress
