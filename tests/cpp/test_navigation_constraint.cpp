@@ -282,43 +282,74 @@ TEST(PoseMotionChecker, RejectsTheStraightSegmentAndAcceptsShortFeasibleOnes)
 
 TEST(PoseMotionChecker, DoesNotJumpTheBandAlongASingularityCurve)
 {
-    // on the segment from qs to (-1.2, 2.0) det J changes sign; take two feasible poses close to either side
-    // of the sign change and check the motion between them at a resolution coarser than the band
+    // On the segment from qs to (-1.2, 2.0) det J changes sign. From each sign change, walk out along the segment
+    // over the feasible poses on either side and take the one with the largest smallest margin (well inside, not
+    // on the border, where the first steps would be tiny anyway): the motion between the two crosses the band.
+    // The checker must reject it at every resolution; a plain discretisation with equal steps must accept it at
+    // some of those resolutions, or the pair would not be a band a checker can jump.
     const auto pb = test::loadPaperProblem("robot1_nopath");
     const auto motion = problem::makeMotionMap(pb, problem::defaultPositionScale(pb));
     model::HexapodData d;
     const int n = 20000;
+    auto poseAt = [&](int i) { return Pose(pb.start + (pb.goal - pb.start) * (static_cast<double>(i) / n)); };
+    auto marginAt = [&](int i) {
+        model::computeFeasibility(*pb.model, poseAt(i), d);
+        return d.feasible ? d.minMargin : -1.0;
+    };
     double prevDet = 0;
-    int crossings = 0;
+    int crossings = 0, jumpedBySamples = 0;
     for (int k = 0; k <= n; ++k)
     {
-        const Pose q = pb.start + (pb.goal - pb.start) * (static_cast<double>(k) / n);
-        model::computeFeasibility(*pb.model, q, d);
-        if (k > 0 && prevDet * d.detJ < 0)
+        model::computeFeasibility(*pb.model, poseAt(k), d);
+        const double det = d.detJ;
+        if (k > 0 && prevDet * det < 0)
         {
-            ++crossings;
-            // feasible poses on either side, as close as possible
-            int lo = k - 1, hi = k;
-            auto feasibleAt = [&](int i) {
-                model::computeFeasibility(*pb.model, pb.start + (pb.goal - pb.start) * (static_cast<double>(i) / n), d);
-                return d.feasible;
+            // the best-margin feasible pose within 0.2 of the segment on each side, past the band
+            auto bestFrom = [&](int from, int dir) {
+                int i = from, best = -1;
+                double bestMargin = 0;
+                while (i >= 0 && i <= n && marginAt(i) <= 0 && std::abs(i - from) < n / 5)
+                    i += dir;
+                for (; i >= 0 && i <= n && std::abs(i - from) < n / 5; i += dir)
+                {
+                    const double m = marginAt(i);
+                    if (m <= 0)
+                        break;
+                    if (m > bestMargin)
+                    {
+                        bestMargin = m;
+                        best = i;
+                    }
+                }
+                return best;
             };
-            while (lo > 0 && !feasibleAt(lo))
-                --lo;
-            while (hi < n && !feasibleAt(hi))
-                ++hi;
-            const Pose a = pb.start + (pb.goal - pb.start) * (static_cast<double>(lo) / n);
-            const Pose b = pb.start + (pb.goal - pb.start) * (static_cast<double>(hi) / n);
-            if (!feasibleAt(lo) || !feasibleAt(hi))
-                continue;
-            for (double res : {0.005, 0.05, 0.5})
+            const int lo = bestFrom(k - 1, -1), hi = bestFrom(k, +1);
+            ASSERT_GE(lo, 0);
+            ASSERT_GE(hi, 0);
+            ++crossings;
+            const Pose a = poseAt(lo), b = poseAt(hi);
+            ASSERT_GT(marginAt(lo), 0.01);
+            ASSERT_GT(marginAt(hi), 0.01);
+            for (double res : {0.005, 0.05, 0.5, 2.0})
             {
                 PoseMotionChecker checker(pb.model, motion, res);
                 EXPECT_FALSE(checker.checkPoses(a, b).valid)
-                    << "band of width " << (b - a).norm() << " jumped at resolution " << res;
+                    << "band between margins " << marginAt(lo) << " and " << marginAt(hi) << " jumped at resolution " << res;
+                // a plain discretisation at this resolution (equal steps, no step rule): does it see the band?
+                const Pose dq = PoseMotionChecker::poseDifference(a, b);
+                const int steps = std::max(1, static_cast<int>(std::ceil(checker.poseStepLength(dq) / res)));
+                bool allFeasible = true;
+                for (int j = 0; j <= steps; ++j)
+                {
+                    model::computeFeasibility(*pb.model, Pose(a + dq * (static_cast<double>(j) / steps)), d);
+                    allFeasible = allFeasible && d.feasible;
+                }
+                if (allFeasible)
+                    ++jumpedBySamples;
             }
         }
-        prevDet = d.detJ;
+        prevDet = det;
     }
     EXPECT_GT(crossings, 0);
+    EXPECT_GT(jumpedBySamples, 0) << "equal steps see every band: the pairs do not test a jump";
 }
