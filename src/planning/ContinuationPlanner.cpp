@@ -151,7 +151,6 @@ namespace cablenav::planning
         nn_.setDistanceFunction([this](const int &a, const int &b) {
             return distance(a < 0 ? query_ : charts_[a]->x, b < 0 ? query_ : charts_[b]->x);
         });
-        isPeriodic_.assign(n_, 0);
         const unsigned int co = n_ - k_;
         query_.resize(n_);
         dw_.resize(n_);
@@ -238,9 +237,6 @@ namespace cablenav::planning
                 throw ompl::Exception("ContinuationPlanner: periodic coordinate " + std::to_string(j) +
                                       " is not an ambient coordinate");
         periodic_ = std::move(coords);
-        isPeriodic_.assign(n_, 0);
-        for (int j : periodic_)
-            isPeriodic_[j] = 1;
     }
 
     void ContinuationPlanner::setup()

@@ -375,36 +375,33 @@ namespace cablenav::planning
         freeBlocks_[cls] = offset;
     }
 
-    void Polytope::pushTight(std::size_t v, std::uint32_t h)
+    void Polytope::pushEntry(std::size_t v, std::uint32_t Slot::*offset, std::uint32_t Slot::*count,
+                             std::uint8_t Slot::*cls, std::uint32_t value)
     {
-        if (slots_[v].numTight == blockSize(slots_[v].tightClass))
+        // one of a slot's two pooled lists (tight set, adjacency): grown into the next block class when full
+        if (slots_[v].*count == blockSize(slots_[v].*cls))
         {
-            const unsigned int cls = slots_[v].tightClass + 1U;
-            const std::uint32_t off = allocateBlock(cls);  // may move pool_
+            const unsigned int next = slots_[v].*cls + 1U;
+            const std::uint32_t off = allocateBlock(next);  // may move pool_
             Slot &s = slots_[v];
-            std::copy(pool_.data() + s.tight, pool_.data() + s.tight + s.numTight, pool_.data() + off);
-            releaseBlock(s.tight, s.tightClass);
-            s.tight = off;
-            s.tightClass = static_cast<std::uint8_t>(cls);
+            std::copy(pool_.data() + s.*offset, pool_.data() + s.*offset + s.*count, pool_.data() + off);
+            releaseBlock(s.*offset, s.*cls);
+            s.*offset = off;
+            s.*cls = static_cast<std::uint8_t>(next);
         }
         Slot &s = slots_[v];
-        pool_[s.tight + s.numTight++] = h;
+        pool_[s.*offset + s.*count] = value;
+        ++(s.*count);
+    }
+
+    void Polytope::pushTight(std::size_t v, std::uint32_t h)
+    {
+        pushEntry(v, &Slot::tight, &Slot::numTight, &Slot::tightClass, h);
     }
 
     void Polytope::pushNbr(std::size_t v, std::uint32_t w)
     {
-        if (slots_[v].numNbrs == blockSize(slots_[v].nbrsClass))
-        {
-            const unsigned int cls = slots_[v].nbrsClass + 1U;
-            const std::uint32_t off = allocateBlock(cls);  // may move pool_
-            Slot &s = slots_[v];
-            std::copy(pool_.data() + s.nbrs, pool_.data() + s.nbrs + s.numNbrs, pool_.data() + off);
-            releaseBlock(s.nbrs, s.nbrsClass);
-            s.nbrs = off;
-            s.nbrsClass = static_cast<std::uint8_t>(cls);
-        }
-        Slot &s = slots_[v];
-        pool_[s.nbrs + s.numNbrs++] = w;
+        pushEntry(v, &Slot::nbrs, &Slot::numNbrs, &Slot::nbrsClass, w);
     }
 
     std::size_t Polytope::allocateVertex()

@@ -267,7 +267,6 @@ namespace cablenav::planning
         unsigned int maxCharts_ = magic::maxCharts;
         bool smoothing_ = true;
         std::vector<int> periodic_;
-        std::vector<char> isPeriodic_;
         CostFunction cost_;
         std::string message_;
         bool infeasible_ = false;

@@ -237,6 +237,8 @@ namespace cablenav::planning
         }
         std::uint32_t allocateBlock(unsigned int cls);
         void releaseBlock(std::uint32_t offset, unsigned int cls);
+        void pushEntry(std::size_t v, std::uint32_t Slot::*offset, std::uint32_t Slot::*count,
+                       std::uint8_t Slot::*cls, std::uint32_t value);
         void pushTight(std::size_t v, std::uint32_t h);
         void pushNbr(std::size_t v, std::uint32_t w);
         std::size_t allocateVertex();
