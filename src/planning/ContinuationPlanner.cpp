@@ -68,6 +68,8 @@ namespace cablenav::planning
         Eigen::VectorXd x;                 ///< centre, periodic coordinates wrapped
         Eigen::MatrixXd phi;               ///< n × k orthonormal tangent basis (interior charts)
         double r = 0;                      ///< radius
+        double initialRadius = 0;          ///< radius when made
+        int parent = -1;                   ///< the chart it was expanded from (-1: start, goal, query)
         std::unique_ptr<Polytope> P;       ///< null for frontier charts
         bool frontier = false;             ///< invalid centre (or no tangent basis): never expanded
         bool numericFailure = false;       ///< valid centre but no tangent basis: a proof cannot rely on it
@@ -361,11 +363,28 @@ namespace cablenav::planning
         return true;
     }
 
-    int ContinuationPlanner::addChart(const Eigen::VectorXd &x, int parent, bool frontier)
+    double ContinuationPlanner::childRadius(double step, double deviation, double angle) const
+    {
+        // the parent's step of length `step` left the tangent plane by `deviation` and turned the tangent space by
+        // `angle`; the child's radius is the step length at which these would reach radiusSafety of ε (deviation
+        // ~ step²) and α (angle ~ step): it grows back where the manifold is flat and shrinks before a failed test
+        // where it curves. It is kept within [shrinkFactor · step, radius] (and above the smallest radius), so
+        // that neighbouring radii stay comparable.
+        double r = radius_;
+        if (angle > 0)
+            r = std::min(r, step * magic::radiusSafety * alpha_ / angle);
+        if (deviation > 0)
+            r = std::min(r, step * std::sqrt(magic::radiusSafety * epsilon_ / deviation));
+        r = std::max(r, magic::shrinkFactor * step);
+        return std::max(magic::minRadiusFraction * radius_, std::min(radius_, r));
+    }
+
+    int ContinuationPlanner::addChart(const Eigen::VectorXd &x, double r, bool frontier, int parent)
     {
         auto ch = std::make_unique<Chart>();
         ch->x = x;
-        ch->r = parent < 0 ? radius_ : std::min(radius_, charts_[parent]->r / magic::shrinkFactor);
+        ch->r = ch->initialRadius = r;
+        ch->parent = parent;
         ch->frontier = frontier;
         if (!frontier)
         {
@@ -418,6 +437,22 @@ namespace cablenav::planning
                 if (s_.norm() > 1e-12)
                     ck.P->clip(s_, 0.5 * (s_.squaredNorm() + ck.r * ck.r - cj.r * cj.r), j);
             }
+        }
+    }
+
+    void ContinuationPlanner::reclipAfterShrink(Chart &c)
+    {
+        // the planes towards the neighbours were set for the larger radius: with the smaller one each moves towards
+        // this chart's centre (by (r_old² − r²) / 2 / |s|), so clipping again by the current planes keeps the cell
+        // the power-diagram cell of the current radii (the neighbours' planes are not moved back: a polytope is only
+        // ever clipped)
+        for (const Neighbour &e : c.nbrs)
+        {
+            const Chart &ck = *charts_[e.id];
+            differenceInto(c.x, ck.x, d_);
+            s_.noalias() = c.phi.transpose() * d_;
+            if (s_.norm() > 1e-12)
+                c.P->clip(s_, 0.5 * (s_.squaredNorm() + c.r * c.r - ck.r * ck.r), e.id);
         }
     }
 
@@ -508,11 +543,14 @@ namespace cablenav::planning
         d_ = c.x;
         d_.noalias() += c.phi * plane_;  // the point on the tangent plane
         const bool converged = psi(c, plane_);
-        bool ok = converged && x_.allFinite() && (x_ - d_).norm() <= epsilon_;
+        const double deviation = (x_ - d_).norm();
+        double angle = 0;
+        bool ok = converged && x_.allFinite() && deviation <= epsilon_;
         if (ok && tangentBasis(x_, basis_))
         {
-            const Eigen::VectorXd sv = manifold::singularValues(c.phi.transpose() * basis_);
-            ok = sv.minCoeff() >= std::cos(alpha_);
+            const double cosAngle = manifold::singularValues(c.phi.transpose() * basis_).minCoeff();
+            ok = cosAngle >= std::cos(alpha_);
+            angle = std::acos(std::min(1.0, cosAngle));
         }
         else
             ok = false;
@@ -532,6 +570,7 @@ namespace cablenav::planning
                     c.P->clip(s_, h, -1);
                     s_[j] = 0;
                 }
+                reclipAfterShrink(c);
             }
             else
             {
@@ -544,7 +583,7 @@ namespace cablenav::planning
         wrap(x_);
         // a valid centre is part of the manifold: an interior chart, whatever the motion from the parent does
         const Eigen::VectorXd x = x_;
-        child = addChart(x, i, !stateValid(x));
+        child = addChart(x, childRadius(c.r, deviation, angle), !stateValid(x), i);
         // charts_ may have reallocated: re-fetch
         Chart &cc = *charts_[i];
         if (cc.P->isVertex(v) && !cc.P->isUsed(v) && cc.P->vertex(v).norm() > cc.r)
@@ -695,7 +734,7 @@ namespace cablenav::planning
         wrap(w);
         if (!stateValid(w))
             return -1;
-        const int j = addChart(w, -1, false);
+        const int j = addChart(w, radius_, false);
         return charts_[j]->frontier ? -1 : j;
     }
 
@@ -1131,6 +1170,8 @@ namespace cablenav::planning
         const Chart &c = *charts_[i];
         info.centre = c.x;
         info.radius = c.r;
+        info.initialRadius = c.initialRadius;
+        info.parent = c.parent;
         info.frontier = c.frontier;
         info.open = isOpen(static_cast<int>(i));
         for (const auto &e : c.nbrs)

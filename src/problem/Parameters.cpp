@@ -94,7 +94,7 @@ namespace cablenav::problem
                 {{"continuation", "strategy", T::Text, "astar (atlas-astar), gbf (atlas-gbf)", "astar, gbf",
                   "search strategy (set by the planner name)"}},
                 {{"continuation", "radius", T::Number, num(pm::radius), "[0.001, 10]",
-                  "chart radius r of a new chart (ambient units)"}},
+                  "largest chart radius r (ambient units): the start chart's; a child's follows the curvature below it"}},
                 {{"continuation", "epsilon", T::Number, num(pm::epsilon), "[0.0001, 1]",
                   "largest manifold–tangent-plane distance at a new chart centre"}},
                 {{"continuation", "alpha", T::Number, num(pm::alpha), "[0.01, 1.57]",

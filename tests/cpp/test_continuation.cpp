@@ -233,6 +233,130 @@ TEST(ContinuationTextbook, ThreeSphereAtlasClosesAndCovers)
     expectClosedCovering(*t.planner, [](std::mt19937 &rng) { return randomUnit(rng, 4); }, 0.01);
 }
 
+namespace
+{
+    /// the graph z = a exp(-(x² + y²) / w²) in R^3: a bump of curvature about 2a / w² at the top, flat far from it
+    class BumpConstraint : public ob::Constraint
+    {
+    public:
+        BumpConstraint(double a, double w) : ob::Constraint(3, 1), a_(a), w_(w)
+        {
+        }
+        double height(double x, double y) const
+        {
+            return a_ * std::exp(-(x * x + y * y) / (w_ * w_));
+        }
+        void function(const Eigen::Ref<const Eigen::VectorXd> &x, Eigen::Ref<Eigen::VectorXd> out) const override
+        {
+            out[0] = x[2] - height(x[0], x[1]);
+        }
+        void jacobian(const Eigen::Ref<const Eigen::VectorXd> &x, Eigen::Ref<Eigen::MatrixXd> out) const override
+        {
+            const double e = height(x[0], x[1]);
+            out(0, 0) = 2 * x[0] / (w_ * w_) * e;
+            out(0, 1) = 2 * x[1] / (w_ * w_) * e;
+            out(0, 2) = 1;
+        }
+
+    private:
+        double a_, w_;
+    };
+}  // namespace
+
+TEST(ContinuationTextbook, ChartRadiiFollowTheCurvatureBothWaysAndCellsKeepTheCurrentRadii)
+{
+    // A* covers the square [-2, 2]² of the bump's graph (the goal is off the manifold, so the atlas is proved to
+    // cover the start's component). Charts shrink on the bump; their children grow back to the full radius as soon
+    // as a step is flat again, so every chart away from the bump has the radius parameter.
+    auto bump = std::make_shared<BumpConstraint>(0.3, 0.3);
+    const double r = 0.2;
+    const Eigen::Vector3d lo(-2, -2, -1), hi(2, 2, 1);
+    auto t = makeTextbook(bump, Eigen::Vector3d(0, 0, bump->height(0, 0)), Eigen::Vector3d(0, 0, 3), r, lo, hi);
+    t.ss->solve(ob::timedPlannerTerminationCondition(120.0));
+    ASSERT_TRUE(t.planner->provedInfeasible()) << t.planner->lastMessage();
+    std::uniform_real_distribution<double> u(-1.9, 1.9);
+    expectClosedCovering(
+        *t.planner,
+        [&](std::mt19937 &rng) {
+            const double x = u(rng), y = u(rng);
+            return Eigen::VectorXd(Eigen::Vector3d(x, y, bump->height(x, y)));
+        },
+        0.01);
+    const std::size_t n = t.planner->chartCount();
+    double smallest = r;
+    std::size_t far = 0, farFull = 0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        const auto ci = t.planner->chartInfo(i);
+        smallest = std::min(smallest, ci.radius);
+        if (!ci.frontier && ci.centre.head<2>().norm() > 1.2)
+        {
+            ++far;
+            farFull += ci.radius == r;
+        }
+    }
+    EXPECT_LT(smallest, 0.7 * r);  // the bump's curvature shrank charts
+    EXPECT_GT(far, 50u);
+    EXPECT_EQ(farFull, far) << "charts away from the bump that did not grow back to the radius " << r;
+
+    // A child of a shrunk chart (step from its parent 0.4 r to 0.78 r) made by a flat step (its centre within ε / 10
+    // of the parent's tangent plane, the tangent plane turned by less than α / 3) starts with the full radius at
+    // once, not a little above its parent's.
+    Eigen::MatrixXd Jp(1, 3), Jc(1, 3);
+    std::size_t flatChildrenOfShrunk = 0, fullAtOnce = 0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        const auto ci = t.planner->chartInfo(i);
+        if (ci.parent < 0 || ci.frontier)
+            continue;
+        const auto cp = t.planner->chartInfo(static_cast<std::size_t>(ci.parent));
+        bump->jacobian(cp.centre, Jp);
+        bump->jacobian(ci.centre, Jc);
+        const Eigen::Vector3d np = Jp.row(0).transpose().normalized(), nc = Jc.row(0).transpose().normalized();
+        const double deviation = std::abs(np.dot(ci.centre - cp.centre));
+        const double angle = std::acos(std::min(1.0, std::abs(np.dot(nc))));
+        // the step's length: the tangential distance from the parent's centre (the parent's radius at the time)
+        const Eigen::Vector3d d = ci.centre - cp.centre;
+        const double step = std::sqrt(d.squaredNorm() - std::pow(np.dot(d), 2));
+        if (step < 0.78 * r && step > 0.4 * r && deviation < 0.02 / 10 && angle < 0.4 / 3)
+        {
+            ++flatChildrenOfShrunk;
+            fullAtOnce += ci.initialRadius == r;
+        }
+    }
+    EXPECT_GT(flatChildrenOfShrunk, 3u);
+    EXPECT_EQ(fullAtOnce, flatChildrenOfShrunk);
+
+    // Every chart's cell is the power-diagram cell of the radii it has now: for each pair of overlapping balls, the
+    // vertices x_i + Φ_i v of chart i's polytope satisfy v·s ≤ (|s|² + r_i² − r_k²) / 2 with s = Φ_iᵀ(x_k − x_i).
+    // Here v·s = (x − x_i)·d and |s|² = |d|² − (ν·d)² with ν the unit normal at x_i (any basis Φ_i).
+    std::size_t pairs = 0, violations = 0;
+    Eigen::MatrixXd J(1, 3);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        const auto ci = t.planner->chartInfo(i);
+        if (ci.frontier)
+            continue;
+        bump->jacobian(ci.centre, J);
+        const Eigen::Vector3d nu = J.row(0).transpose().normalized();
+        const auto poly = t.planner->chartPolygon(i);
+        for (std::size_t k = 0; k < n; ++k)
+        {
+            const auto ck = t.planner->chartInfo(k);
+            const Eigen::Vector3d d = ck.centre - ci.centre;
+            if (k == i || d.norm() >= ci.radius + ck.radius)
+                continue;
+            ++pairs;
+            const double s2 = d.squaredNorm() - std::pow(nu.dot(d), 2);
+            const double b = 0.5 * (s2 + ci.radius * ci.radius - ck.radius * ck.radius);
+            for (const Eigen::VectorXd &x : poly)
+                violations += (x - ci.centre).dot(d) > b + 1e-9;
+        }
+    }
+    EXPECT_GT(pairs, 500u);
+    EXPECT_EQ(violations, 0u) << "polytope vertices beyond the plane of the current radii";
+}
+
 TEST(ContinuationTextbook, AStarPathOnTheSphereIsNearTheGreatCircle)
 {
     const double r = 0.15;

@@ -20,7 +20,7 @@ namespace cablenav::planning
 {
     namespace magic
     {
-        /// chart radius r (ambient units) of a new chart
+        /// largest chart radius r (ambient units): the start chart's; a child's follows the curvature (childRadius)
         constexpr double radius = 0.1;
         /// largest distance between the manifold and a chart's tangent plane at a new chart centre
         constexpr double epsilon = 0.02;
@@ -28,8 +28,12 @@ namespace cablenav::planning
         constexpr double alpha = 0.4;
         /// a chart's box is [-boxFactor r, boxFactor r]^k, enclosing its ball
         constexpr double boxFactor = 1.1;
-        /// radius reduction when a child fails the ε / α test
+        /// radius reduction when a child fails the ε / α test; also the largest reduction from a chart to its child
         constexpr double shrinkFactor = 0.8;
+        /// a child's radius is the one at which its parent's step would have reached this fraction of ε and α
+        /// (the step's deviation grows with the square of the distance, its tangent angle linearly), between
+        /// shrinkFactor times the parent's radius and the radius parameter
+        constexpr double radiusSafety = 0.9;
         /// a chart is not shrunk below this fraction of the radius: the direction is given up
         constexpr double minRadiusFraction = 0.02;
         /// GBF: key multiplier of a chart popped again without a better child (paper §4.3)
@@ -56,6 +60,11 @@ namespace cablenav::planning
     /// of bounds, infeasible) become frontier charts: they bound their neighbours' polytopes and are never
     /// expanded. Every chart with a valid centre is expanded before "no path" is claimed, whether or not the
     /// motion from its parent was valid (a failed straight motion proves nothing about the region).
+    ///
+    /// Chart radii follow the curvature both ways: a chart whose child fails the ε / α test shrinks (× shrinkFactor)
+    /// and clips its polytope again by the planes of its smaller radius (reclipAfterShrink), and a child starts with
+    /// the radius at which its parent's step would have reached radiusSafety of ε and α (childRadius) — the full
+    /// radius r at once where the step was flat, at least shrinkFactor times the step where it curved.
     ///
     /// Periodic ambient coordinates (setPeriodicCoordinates) are compared modulo 2π everywhere a difference of
     /// states is taken; chart centres are stored with those coordinates wrapped to [-π, π).
@@ -199,6 +208,8 @@ namespace cablenav::planning
             bool frontier = false;   ///< never expanded (invalid centre)
             bool open = false;       ///< some polytope vertex outside the ball and not used up
             std::vector<int> edges;  ///< graph neighbours whose motion was checked and is valid (edges are lazy)
+            int parent = -1;         ///< the chart it was expanded from (-1: a start, goal or query chart)
+            double initialRadius = 0;  ///< r_i when the chart was made (it only shrinks afterwards)
         };
         std::size_t chartCount() const
         {
@@ -217,7 +228,9 @@ namespace cablenav::planning
         struct Chart;
         struct Search;
 
-        int addChart(const Eigen::VectorXd &x, int parent, bool frontier);
+        int addChart(const Eigen::VectorXd &x, double r, bool frontier, int parent = -1);
+        double childRadius(double step, double deviation, double angle) const;
+        void reclipAfterShrink(Chart &c);
         void clipWithNeighbours(int j);
         bool expandOne(int i, int &child);
         bool psi(const Chart &c, const Eigen::VectorXd &s);
