@@ -480,32 +480,25 @@ namespace cablenav::planning
         return e.state > 0;
     }
 
-    bool ContinuationPlanner::confirmPath(Search &s)
+    bool ContinuationPlanner::confirmEdge(int a, int b)
     {
-        // the whole motion check on the screened edges of the chain the path will follow; a failed one leaves
-        // the graph, and the search starts again without it
-        const std::vector<int> chain = shortestPath(s.startChart, s.goalChart);
-        bool ok = true;
-        for (std::size_t i = 0; i + 1 < chain.size(); ++i)
+        // the whole motion check of a screened graph edge; a failed one leaves the graph (invalid or undecided)
+        auto &nbrs = charts_[a]->nbrs;
+        for (std::size_t slot = 0; slot < nbrs.size(); ++slot)
         {
-            auto &nbrs = charts_[chain[i]]->nbrs;
-            for (std::size_t slot = 0; slot < nbrs.size(); ++slot)
-            {
-                if (nbrs[slot].id != chain[i + 1] || nbrs[slot].state != screenedEdge)
-                    continue;
-                ++edgeConfirmations_;
-                const auto v = verdict(charts_[chain[i]]->x, charts_[chain[i + 1]]->x);
-                using V = manifold::StagedMotionValidator::Verdict;
-                setEdgeState(chain[i], slot, v == V::Valid ? validEdge : v == V::Undecided ? undecidedEdge : invalidEdge);
-                if (v != V::Valid)
-                {
-                    ++edgesRefuted_;
-                    ok = false;
-                }
-                break;
-            }
+            if (nbrs[slot].id != b)
+                continue;
+            if (nbrs[slot].state != screenedEdge)
+                return nbrs[slot].state == validEdge;
+            ++edgeConfirmations_;
+            const auto v = verdict(charts_[a]->x, charts_[b]->x);
+            using V = manifold::StagedMotionValidator::Verdict;
+            setEdgeState(a, slot, v == V::Valid ? validEdge : v == V::Undecided ? undecidedEdge : invalidEdge);
+            if (v != V::Valid)
+                ++edgesRefuted_;
+            return v == V::Valid;
         }
-        return ok;
+        return false;
     }
 
     double ContinuationPlanner::edgeCost(int c, std::size_t slot)
@@ -687,42 +680,52 @@ namespace cablenav::planning
         return path;
     }
 
-    std::vector<Eigen::VectorXd> ContinuationPlanner::smooth(const std::vector<Eigen::VectorXd> &path) const
+    bool ContinuationPlanner::smooth(const std::vector<Eigen::VectorXd> &path, const std::vector<int> &ids,
+                                     std::vector<Eigen::VectorXd> &out)
     {
-        if (path.size() < 3)
-            return path;
-        std::vector<Eigen::VectorXd> out{path.front()};
-        std::size_t i = 0;
-        // with a staged validator the searches below use its screen, and only the shortcut chosen gets the whole
-        // check (halved towards i + 1 while it fails; i → i + 1 is an edge of the path, whole-checked already)
+        // Greedy shortcuts: from point i, the farthest point reachable by one valid motion (galloping, then
+        // bisection). With a staged validator the searches use its screen and only the shortcut chosen gets the
+        // whole check (halved towards i + 1 while it fails); when no shortcut is left, the step i → i + 1 is a graph
+        // edge (ids: its charts, -1 for the start and goal points, whose connections were whole-checked when made)
+        // and gets the whole check now if it had only the screen. So the path's own edges are whole-checked only
+        // where no shortcut replaces them. false: such an edge failed (it left the graph; the search must run again).
+        out.assign(1, path.front());
+        if (path.size() < 2)
+            return true;
         auto usable = [&](std::size_t a, std::size_t b) {
             return staged_ ? screenValid(path[a], path[b]) : motionValid(path[a], path[b]);
         };
+        std::size_t i = 0;
         while (i + 1 < path.size())
         {
-            // galloping search for the farthest point reachable by one valid motion
-            std::size_t good = i + 1, step = 2;
-            while (i + step < path.size() && usable(i, i + step))
+            std::size_t lo = i + 1;
+            if (smoothing_)
             {
-                good = i + step;
-                step *= 2;
+                std::size_t good = i + 1, step = 2;
+                while (i + step < path.size() && usable(i, i + step))
+                {
+                    good = i + step;
+                    step *= 2;
+                }
+                lo = good;
+                std::size_t hi = std::min(path.size() - 1, i + step);
+                while (hi > lo + 1)
+                {
+                    const std::size_t mid = (lo + hi) / 2;
+                    if (usable(i, mid))
+                        lo = mid;
+                    else
+                        hi = mid;
+                }
+                while (staged_ && lo > i + 1 && !motionValid(path[i], path[lo]))
+                    lo = i + (lo - i) / 2;
             }
-            // refine between good and the failed jump
-            std::size_t lo = good, hi = std::min(path.size() - 1, i + step);
-            while (hi > lo + 1)
-            {
-                const std::size_t mid = (lo + hi) / 2;
-                if (usable(i, mid))
-                    lo = mid;
-                else
-                    hi = mid;
-            }
-            while (staged_ && lo > i + 1 && !motionValid(path[i], path[lo]))
-                lo = i + (lo - i) / 2;
+            if (staged_ && lo == i + 1 && ids[i] >= 0 && ids[i + 1] >= 0 && !confirmEdge(ids[i], ids[i + 1]))
+                return false;
             out.push_back(path[lo]);
             i = lo;
         }
-        return out;
+        return true;
     }
 
     int ContinuationPlanner::connectQueryState(const Eigen::VectorXd &x)
@@ -1079,23 +1082,41 @@ namespace cablenav::planning
         return s.stopped ? ob::PlannerStatus::TIMEOUT : ob::PlannerStatus::ABORT;
     }
 
-    ob::PlannerStatus ContinuationPlanner::extractPath(Search &s)
+    bool ContinuationPlanner::pathPoints(Search &s, std::vector<Eigen::VectorXd> &out)
     {
-        // the chart centres on the graph's shortest path, start and goal at the ends
+        // the chart centres on the graph's shortest path, start and goal at the ends, smoothed (if asked) and with
+        // every motion whole-checked; false: an edge failed the whole check and left the graph
         const std::vector<int> chain = shortestPath(s.startChart, s.goalChart);
         if (chain.empty())
             throw ompl::Exception("ContinuationPlanner: the goal chart is not connected to the start chart");
         std::vector<Eigen::VectorXd> pts{s.xs};
+        std::vector<int> ids{-1};
         for (int c : chain)
+        {
             pts.push_back(charts_[c]->x);
+            ids.push_back(c);
+        }
         pts.push_back(s.goals[s.goalIndex]);
-        // drop the duplicates (start chart at the start itself, goal at a centre)
+        ids.push_back(-1);
+        // drop the duplicates (start chart at the start itself, goal at a centre); a merged point keeps its chart
         std::vector<Eigen::VectorXd> uniq;
-        for (const auto &p : pts)
-            if (uniq.empty() || distance(uniq.back(), p) > 1e-12)
-                uniq.push_back(p);
-        if (smoothing_)
-            uniq = smooth(uniq);
+        std::vector<int> uniqIds;
+        for (std::size_t k = 0; k < pts.size(); ++k)
+        {
+            if (!uniq.empty() && distance(uniq.back(), pts[k]) <= 1e-12)
+            {
+                uniqIds.back() = std::max(uniqIds.back(), ids[k]);
+                continue;
+            }
+            uniq.push_back(pts[k]);
+            uniqIds.push_back(ids[k]);
+        }
+        return smooth(uniq, uniqIds, out);
+    }
+
+    ob::PlannerStatus ContinuationPlanner::extractPath(Search &s, const std::vector<Eigen::VectorXd> &uniq)
+    {
+        const std::size_t chainSize = shortestPath(s.startChart, s.goalChart).size();
         // unwrap next to the start, so that consecutive states are close in the ambient space
         auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
         Eigen::VectorXd prev = s.xs, p(n_);
@@ -1118,7 +1139,7 @@ namespace cablenav::planning
         m << "goal reached: " << charts_.size() << " charts (" << charts_.size() - s.chartsBefore << " new), "
           << s.expansions << " expansions, " << edgeChecks_ - s.checksBefore << " edge checks ("
           << edgeConfirmations_ - s.confirmationsBefore << " confirmed by the whole motion check, "
-          << edgesRefuted_ - s.refutedBefore << " refuted), " << chain.size()
+          << edgesRefuted_ - s.refutedBefore << " refuted), " << chainSize
           << " charts on the path";
         message_ = m.str();
         OMPL_INFORM("%s: %s", getName().c_str(), message_.c_str());
@@ -1126,19 +1147,13 @@ namespace cablenav::planning
         return ob::PlannerStatus::EXACT_SOLUTION;
     }
 
-    void ContinuationPlanner::searchAndConfirm(Search &s, const ob::PlannerTerminationCondition &ptc)
+    void ContinuationPlanner::searchForGoal(Search &s, const ob::PlannerTerminationCondition &ptc)
     {
-        while (true)
-        {
-            push(s, s.startChart, heuristic(s, s.startChart));  // A*: g + h with g = 0
-            // the search; when its queue runs dry, the charts it could not reach are connected or expanded
-            do
-                runSearch(s, ptc);
-            while (s.goalChart < 0 && !s.stopped && completeSearch(s, ptc));
-            if (s.goalChart < 0 || !staged_ || confirmPath(s))
-                return;
-            s.restart();  // an edge of the path failed the whole motion check: search again without it
-        }
+        push(s, s.startChart, heuristic(s, s.startChart));  // A*: g + h with g = 0
+        // the search; when its queue runs dry, the charts it could not reach are connected or expanded
+        do
+            runSearch(s, ptc);
+        while (s.goalChart < 0 && !s.stopped && completeSearch(s, ptc));
     }
 
     ob::PlannerStatus ContinuationPlanner::solve(const ob::PlannerTerminationCondition &ptc)
@@ -1154,14 +1169,19 @@ namespace cablenav::planning
         if (q != ob::PlannerStatus::UNKNOWN)
             return q;
         connectCoveredGoal(s);
-        // a goal answered by the graph of an earlier query: its screened edges are confirmed like a search's
-        if (s.goalChart >= 0 && staged_ && !confirmPath(s))
+        // the search, then the whole check of the path it found (a goal answered by the graph of an earlier query
+        // alike); an edge that fails leaves the graph and the search starts again without it (a lazy roadmap search)
+        std::vector<Eigen::VectorXd> points;
+        while (true)
+        {
+            if (s.goalChart < 0)
+                searchForGoal(s, ptc);
+            if (s.goalChart < 0)
+                return reportNoPath(s);
+            if (pathPoints(s, points))
+                return extractPath(s, points);
             s.restart();
-        if (s.goalChart < 0)
-            searchAndConfirm(s, ptc);
-        if (s.goalChart < 0)
-            return reportNoPath(s);
-        return extractPath(s);
+        }
     }
 
     ContinuationPlanner::ChartInfo ContinuationPlanner::chartInfo(std::size_t i) const

@@ -770,11 +770,13 @@ namespace
         std::size_t confirmations = 0, refuted = 0, invalidSegments = 0, segments = 0;
     };
 
-    LazyRun planWithOptimisticScreen(const std::string &name, const std::string &spec)
+    LazyRun planWithOptimisticScreen(const std::string &name, const std::string &spec, bool smoothing)
     {
         ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
         problem::seedRandom(7);
-        problem::PlanningContext ctx(test::loadPaperProblem(name), spec, {{"precheck", "false"}, {"max_charts", "20000"}});
+        problem::PlanningContext ctx(test::loadPaperProblem(name), spec,
+                                     {{"precheck", "false"}, {"max_charts", "20000"},
+                                      {"smoothing", smoothing ? "true" : "false"}});
         const auto si = ctx.spaceInformation();
         const auto real = si->getMotionValidator();
         EXPECT_NE(dynamic_cast<const manifold::StagedMotionValidator *>(real.get()), nullptr);
@@ -798,15 +800,18 @@ namespace
 TEST(ContinuationLazyConfirmation, PathsAreMadeOfWholeCheckedMotionsWhateverTheScreenLetsThrough)
 {
     // with a screen that passes everything, the search relaxes every neighbour pair; only the whole check on the
-    // path's edges (and the re-search without the refuted ones) keeps the path valid
-    for (const std::string spec : {"atlas-astar", "atlas-gbf"})
-    {
-        const LazyRun run = planWithOptimisticScreen("robot1_qs_qg", spec);
-        EXPECT_TRUE(run.result.solved) << spec << ": " << run.result.status << ": " << run.result.message;
-        EXPECT_TRUE(run.result.verified) << spec;
-        EXPECT_GT(run.segments, 0u);
-        EXPECT_EQ(run.invalidSegments, 0u) << spec << ": motions of the returned path fail the whole check";
-        EXPECT_GT(run.refuted, 0u) << spec << ": the screen let no invalid edge through; the test is void";
-        EXPECT_LE(run.refuted, run.confirmations);
-    }
+    // path's motions (and the re-search without the refuted edges) keeps the path valid. With smoothing, the whole
+    // check runs on the shortcuts and on the edges no shortcut replaces; without it, on every edge of the path.
+    for (const bool smoothing : {true, false})
+        for (const std::string spec : {"atlas-astar", "atlas-gbf"})
+        {
+            const LazyRun run = planWithOptimisticScreen("robot1_qs_qg", spec, smoothing);
+            const std::string what = spec + (smoothing ? " (smoothing)" : " (no smoothing)");
+            EXPECT_TRUE(run.result.solved) << what << ": " << run.result.status << ": " << run.result.message;
+            EXPECT_TRUE(run.result.verified) << what;
+            EXPECT_GT(run.segments, 0u);
+            EXPECT_EQ(run.invalidSegments, 0u) << what << ": motions of the returned path fail the whole check";
+            EXPECT_GT(run.refuted, 0u) << what << ": the screen let no invalid edge through; the test is void";
+            EXPECT_LE(run.refuted, run.confirmations);
+        }
 }

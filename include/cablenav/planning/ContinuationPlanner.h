@@ -53,8 +53,8 @@ namespace cablenav::planning
     /// Graph edges join neighbouring charts (overlapping balls) whose centre motion si->checkMotion() accepts
     /// (cablenav installs the pose-space motion validator there). Edges are validated lazily, when the search
     /// first relaxes them, and the result is cached. With a manifold::StagedMotionValidator (cablenav's), the
-    /// search relaxes edges that pass its screen, and the whole check runs on the edges of the path found; an
-    /// edge that fails it leaves the graph and the search starts again (a lazy roadmap search): a returned path
+    /// search relaxes edges that pass its screen, and the whole check runs on the motions of the path found (with
+    /// smoothing: on the shortcuts kept and on the edges no shortcut replaces); an edge that fails it leaves the graph and the search starts again (a lazy roadmap search): a returned path
     /// is made of motions that passed the whole check, and an edge the whole check could not decide
     /// (Verdict::Undecided) blocks a proof of "no path". Children whose centre is invalid (si->isValid: off M⁺, out
     /// of bounds, infeasible) become frontier charts: they bound their neighbours' polytopes and are never
@@ -237,7 +237,7 @@ namespace cablenav::planning
         bool isOpen(int i) const;
         bool edgeValid(int c, std::size_t slot);
         void setEdgeState(int c, std::size_t slot, signed char state);
-        bool confirmPath(Search &s);
+        bool confirmEdge(int a, int b);
         void loadMotion(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
         bool motionValid(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
         bool screenValid(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
@@ -251,7 +251,9 @@ namespace cablenav::planning
         bool inChart(int c, const Eigen::VectorXd &x) const;
         int connectQueryState(const Eigen::VectorXd &x);
         std::vector<int> shortestPath(int from, int to) const;
-        std::vector<Eigen::VectorXd> smooth(const std::vector<Eigen::VectorXd> &path) const;
+        bool smooth(const std::vector<Eigen::VectorXd> &path, const std::vector<int> &ids,
+                    std::vector<Eigen::VectorXd> &out);
+        bool pathPoints(Search &s, std::vector<Eigen::VectorXd> &out);
         void freeDataStates() const;
 
         // solve(), in steps
@@ -264,11 +266,11 @@ namespace cablenav::planning
         bool limitHit(Search &s, const ompl::base::PlannerTerminationCondition &ptc);
         void connectCoveredGoal(Search &s);
         void runSearch(Search &s, const ompl::base::PlannerTerminationCondition &ptc);
-        void searchAndConfirm(Search &s, const ompl::base::PlannerTerminationCondition &ptc);
+        void searchForGoal(Search &s, const ompl::base::PlannerTerminationCondition &ptc);
         bool completeSearch(Search &s, const ompl::base::PlannerTerminationCondition &ptc);
         bool checkAllClosed(const Search &s, std::string &why) const;
         ompl::base::PlannerStatus reportNoPath(Search &s);
-        ompl::base::PlannerStatus extractPath(Search &s);
+        ompl::base::PlannerStatus extractPath(Search &s, const std::vector<Eigen::VectorXd> &points);
         std::string resolutionText() const;
 
         ompl::base::AtlasStateSpace *atlas_ = nullptr;
