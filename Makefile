@@ -15,7 +15,8 @@ APT_PACKAGES := libompl-dev libeigen3-dev libboost-serialization-dev libboost-fi
                 python3-dev python3-venv libflint-arb-dev libflint-dev libfcl-dev libassimp-dev ffmpeg
 PY_PACKAGES := nanobind scikit-build-core numpy matplotlib pillow pytest hypothesis ompl==2.0.1
 
-.PHONY: demo test system venv cpp python bench table1 table1-quick clean asan test-sanitize fuzz stress-sanitize
+.PHONY: demo test system venv cpp python bench table1 table1-quick table1-full table1-full-sampling \
+        table1-full-continuation table1-full-report clean asan test-sanitize fuzz stress-sanitize
 
 # --- set-up -------------------------------------------------------------------------------------------------
 system:
@@ -72,6 +73,32 @@ table1: python
 table1-quick: python
 	$(VENV)/bin/cablenav bench benchmarks/table1/*.cfg --output benchmarks/results/quick --run-count 2 --time-limit 3 \
 	  --db benchmarks/results/quick.db --report benchmarks/results/quick-report --paper
+
+# the full Table 1 re-run of issue 10 (benchmarks/table1/full/, 13 rows, 10 runs of 20 s per planner) in two parts
+# with their own logs: OMPL's sampling planners and the pose-space baselines (full/sampling/, 8 planners) and the
+# continuation planner (full/continuation/, atlas-astar and atlas-gbf); one database and one report of both.
+# Every part runs with --resume: an interrupted run (Ctrl-C saves the finished runs) continues where it stopped, and
+# table1-full runs only what the logs still miss, then writes the database and the report.
+T1FULL := benchmarks/results/table1-full
+T1FULL_SAMPLING_LOGS ?= $(T1FULL)/sampling
+T1FULL_CONTINUATION_LOGS ?= $(T1FULL)/continuation
+table1-full: python
+	$(VENV)/bin/cablenav bench benchmarks/table1/full/sampling/*.cfg benchmarks/table1/full/continuation/*.cfg \
+	  --resume --db $(T1FULL).db --report $(T1FULL)-report --paper
+
+table1-full-sampling: python
+	$(VENV)/bin/cablenav bench benchmarks/table1/full/sampling/*.cfg --resume
+
+table1-full-continuation: python
+	$(VENV)/bin/cablenav bench benchmarks/table1/full/continuation/*.cfg --resume
+
+# the database and the report of the logs as they are (no runs): T1FULL_SAMPLING_LOGS=DIR takes the sampling logs
+# from another folder (e.g. the committed ones, benchmarks/table1-results/full/sampling)
+table1-full-report: python
+	$(PY) -c 'import glob; from cablenav.report import make_database; \
+	  logs = sorted(glob.glob("$(T1FULL_SAMPLING_LOGS)/*.log")) + sorted(glob.glob("$(T1FULL_CONTINUATION_LOGS)/*.log")); \
+	  print(*("log: " + f for f in logs), sep="\n"); print("database:", make_database(logs, "$(T1FULL).db"))'
+	$(VENV)/bin/cablenav report $(T1FULL).db --output $(T1FULL)-report --paper
 
 bench: python cpp
 	$(PY) benchmarks/bench_evaluate.py
