@@ -7,13 +7,16 @@
 #include <utility>
 
 #include <Eigen/QR>
+#include <Eigen/SVD>
 
 namespace cablenav::planning
 {
     namespace
     {
-        /// relative rank threshold for sets of unit normals
-        constexpr double rankThreshold = 1e-9;
+        /// smallest rank threshold (singular values of unit normals): well above their rounding errors
+        constexpr double minRankThreshold = 1e-14;
+        /// fullRank(): elimination pivots above this show rank k without a singular value decomposition
+        constexpr double screenPivot = 1e-6;
         /// a degenerate face vertex with more (k-2)-subsets than this is linked pairwise instead
         constexpr std::size_t maxSubsets = 256;
         /// number of extra vertices sampled to start the greedy walk
@@ -110,11 +113,12 @@ namespace cablenav::planning
         /// instances)
         constexpr int maxRankRows = 48;
         using RankMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, maxRankRows, 20>;
+        using SquareMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 20, 20>;
 
         /// the workspaces of clip(), shared by the polytopes of a thread (clip() is not re-entrant)
         struct Scratch
         {
-            std::vector<std::uint32_t> outside, onPlane, face, heavy, on, common;
+            std::vector<std::uint32_t> outside, onPlane, face, heavy, on, common, extra;
             std::vector<std::pair<std::uint32_t, std::uint32_t>> crossing;  ///< (inside, outside)
             std::vector<std::uint64_t> packed, radixBuf;  ///< linkNewFace: key << ownerBits | owner
             std::vector<int> keyBuf, key, test;  ///< linkNewFace: the (k-2)-keys, flat (unpackable case)
@@ -151,6 +155,9 @@ namespace cablenav::planning
         if (!(relativeTolerance >= 0.0) || !std::isfinite(relativeTolerance))
             throw std::invalid_argument("Polytope: relativeTolerance must be >= 0");
         tol_ = relativeTolerance * halfWidth;
+        // two unit normals closer than rankTol_ differ by at most tol_ / 4 over the box (diameter 2 sqrt(k) h), so
+        // planes that the rank tests call parallel cannot cut each other's faces by more than eps
+        rankTol_ = std::max(relativeTolerance / (8.0 * std::sqrt(static_cast<double>(k))), minRankThreshold);
         a_ = Eigen::VectorXd::Zero(k);
         std::fill(std::begin(freeBlocks_), std::end(freeBlocks_), noBlock);
 
@@ -425,6 +432,7 @@ namespace cablenav::planning
         s.used = false;
         s.numTight = 0;
         s.numNbrs = 0;
+        s.lowRank = false;
         s.alivePos = static_cast<std::uint32_t>(alive_.size());
         alive_.push_back(static_cast<std::uint32_t>(v));
         return v;
@@ -493,22 +501,101 @@ namespace cablenav::planning
         auto normal = [&](std::size_t i) {
             return Eigen::Map<const Eigen::VectorXd>(normals_.data() + std::size_t(halfspaces[i]) * k_, k_).transpose();
         };
-        if (n <= static_cast<std::size_t>(maxRankRows))
+        // the singular values of the n x k matrix of unit normals, counted against an absolute threshold: so the
+        // rank of a set is never below that of a subset (singular values can only grow when rows are added), which a
+        // threshold relative to the largest pivot (it grows with n) does not give. A QR reduces the rows to k first.
+        SquareMatrix r = SquareMatrix::Zero(static_cast<Eigen::Index>(k_), static_cast<Eigen::Index>(k_));
+        const Eigen::Index rows = static_cast<Eigen::Index>(std::min<std::size_t>(n, k_));
+        if (n <= k_)
+        {
+            for (std::size_t i = 0; i < n; ++i)
+                r.row(static_cast<Eigen::Index>(i)) = normal(i);
+        }
+        else if (n <= static_cast<std::size_t>(maxRankRows))
         {
             RankMatrix m(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(k_));
             for (std::size_t i = 0; i < n; ++i)
                 m.row(static_cast<Eigen::Index>(i)) = normal(i);
-            Eigen::ColPivHouseholderQR<RankMatrix> qr(m);
-            qr.setThreshold(rankThreshold);
-            return static_cast<int>(qr.rank());
+            const Eigen::HouseholderQR<RankMatrix> qr(m);
+            r.topRows(rows) = qr.matrixQR().topRows(rows).template triangularView<Eigen::Upper>();
         }
-        // a very degenerate vertex: heap matrices (rare)
-        Eigen::MatrixXd m(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(k_));
-        for (std::size_t i = 0; i < n; ++i)
-            m.row(static_cast<Eigen::Index>(i)) = normal(i);
-        Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(m);
-        qr.setThreshold(rankThreshold);
-        return static_cast<int>(qr.rank());
+        else
+        {
+            // a very degenerate vertex: heap matrices (rare)
+            Eigen::MatrixXd m(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(k_));
+            for (std::size_t i = 0; i < n; ++i)
+                m.row(static_cast<Eigen::Index>(i)) = normal(i);
+            const Eigen::HouseholderQR<Eigen::MatrixXd> qr(m);
+            r.topRows(rows) = qr.matrixQR().topRows(rows).template triangularView<Eigen::Upper>();
+        }
+        const Eigen::JacobiSVD<SquareMatrix, Eigen::NoQRPreconditioner> svd(r);
+        return static_cast<int>((svd.singularValues().array() > rankTol_).count());
+    }
+
+    void Polytope::completeTightSet(std::size_t v, std::size_t u, std::size_t w)
+    {
+        Scratch &ws = scratch();
+        std::vector<std::uint32_t> &t = ws.extra;
+        t.clear();
+        const double *x = coords(v);
+        for (std::size_t end : {u, w})
+        {
+            const Slot &se = slots_[end];
+            for (std::uint32_t i = 0; i < se.numTight; ++i)
+            {
+                const std::uint32_t c = tightOf(se)[i];
+                if (std::abs(orderedDot(normals_.data() + std::size_t(c) * k_, x, k_) - offsets_[c]) <= tol_)
+                    t.push_back(c);
+            }
+        }
+        const Slot &sv = slots_[v];
+        t.insert(t.end(), tightOf(sv), tightOf(sv) + sv.numTight);
+        std::sort(t.begin(), t.end());
+        t.erase(std::unique(t.begin(), t.end()), t.end());
+        if (t.size() == sv.numTight)
+            return;
+        const unsigned int cls = classFor(t.size());
+        const std::uint32_t block = allocateBlock(cls);  // may move pool_
+        Slot &s = slots_[v];
+        releaseBlock(s.tight, s.tightClass);
+        s.tight = block;
+        s.tightClass = static_cast<std::uint8_t>(cls);
+        std::copy(t.begin(), t.end(), pool_.data() + block);
+        s.numTight = static_cast<std::uint32_t>(t.size());
+        s.lowRank = rank(tightOf(s), s.numTight) < static_cast<int>(k_);
+    }
+
+    bool Polytope::fullRank(const std::uint32_t *halfspaces) const
+    {
+        // Gaussian elimination with partial pivoting on the k x k matrix of unit normals: pivots far above the rank
+        // threshold show rank k at once (the usual case); otherwise the singular values decide
+        double m[20 * 20];
+        const unsigned int k = k_;
+        for (unsigned int i = 0; i < k; ++i)
+            std::copy(normals_.data() + std::size_t(halfspaces[i]) * k, normals_.data() + std::size_t(halfspaces[i]) * k + k,
+                      m + i * k);
+        bool clear = true;
+        for (unsigned int c = 0; c < k && clear; ++c)
+        {
+            unsigned int piv = c;
+            for (unsigned int r = c + 1; r < k; ++r)
+                if (std::abs(m[r * k + c]) > std::abs(m[piv * k + c]))
+                    piv = r;
+            if (std::abs(m[piv * k + c]) < screenPivot)
+                clear = false;
+            else
+            {
+                if (piv != c)
+                    std::swap_ranges(m + c * k, m + c * k + k, m + piv * k);
+                for (unsigned int r = c + 1; r < k; ++r)
+                {
+                    const double f = m[r * k + c] / m[c * k + c];
+                    for (unsigned int j = c; j < k; ++j)
+                        m[r * k + j] -= f * m[c * k + j];
+                }
+            }
+        }
+        return clear || rank(halfspaces, k) == static_cast<int>(k);
     }
 
     std::size_t Polytope::startVertex()
@@ -642,27 +729,31 @@ namespace cablenav::planning
         auto &crossing = ws.crossing;  // (inside, outside)
         crossing.clear();
         setMark(cur, stamp_);
-        for (std::size_t i = 0; i < outside.size(); ++i)
+        auto expandOutside = [&](std::size_t from)
         {
-            const std::uint32_t w = outside[i];
-            const Slot &sw = slots_[w];
-            const std::uint32_t *nbw = nbrsOf(sw);
-            for (std::uint32_t j = 0; j < sw.numNbrs; ++j)
+            for (std::size_t i = from; i < outside.size(); ++i)
             {
-                const std::uint32_t nb = nbw[j];
-                const double f = evaluate(nb);
-                if (f >= -tol_)  // outside or on the plane
+                const std::uint32_t w = outside[i];
+                const Slot &sw = slots_[w];
+                const std::uint32_t *nbw = nbrsOf(sw);
+                for (std::uint32_t j = 0; j < sw.numNbrs; ++j)
                 {
-                    if (markOf(nb) != stamp_)
+                    const std::uint32_t nb = nbw[j];
+                    const double f = evaluate(nb);
+                    if (f >= -tol_)  // outside or on the plane
                     {
-                        setMark(nb, stamp_);
-                        (f > tol_ ? outside : onPlane).push_back(nb);
+                        if (markOf(nb) != stamp_)
+                        {
+                            setMark(nb, stamp_);
+                            (f > tol_ ? outside : onPlane).push_back(nb);
+                        }
                     }
+                    else
+                        crossing.emplace_back(nb, w);
                 }
-                else
-                    crossing.emplace_back(nb, w);
             }
-        }
+        };
+        expandOutside(0);
 
         if (onPlane.empty() && crossing.empty())
         {
@@ -673,12 +764,16 @@ namespace cablenav::planning
 
         // 3. all vertices on the plane get the new constraint. Those not adjacent to an outside
         // vertex keep all their edges; they are reached from the others through edges in the plane.
+        // An outside vertex met here is adjacent to the cut only through vertices on the plane (possible
+        // with near-degenerate input, where the graph is that of a polytope only up to eps): it is cut too,
+        // and the search goes on from it, so that every edge to a cut vertex is seen from both ends.
         const std::size_t numAdjacentOnPlane = onPlane.size();
+        bool stray = false;
         for (std::size_t i = 0; i < onPlane.size(); ++i)
         {
-            const Slot &so = slots_[onPlane[i]];
-            const std::uint32_t *nbo = nbrsOf(so);
-            for (std::uint32_t j = 0; j < so.numNbrs; ++j)
+            const std::uint32_t *nbo = nbrsOf(slots_[onPlane[i]]);
+            const std::uint32_t numNbrs = slots_[onPlane[i]].numNbrs;
+            for (std::uint32_t j = 0; j < numNbrs; ++j)
             {
                 const std::uint32_t nb = nbo[j];
                 if (markOf(nb) == stamp_)
@@ -688,6 +783,13 @@ namespace cablenav::planning
                 {
                     setMark(nb, stamp_);
                     onPlane.push_back(nb);
+                }
+                else if (f > tol_)
+                {
+                    setMark(nb, stamp_);
+                    outside.push_back(nb);
+                    expandOutside(outside.size() - 1);
+                    stray = true;
                 }
             }
         }
@@ -725,6 +827,14 @@ namespace cablenav::planning
             V.tightClass = static_cast<std::uint8_t>(tc);
             std::copy(common.begin(), common.end(), pool_.data() + tightBlock);
             V.numTight = static_cast<std::uint32_t>(common.size());
+            // With a stack of near-parallel planes the constraints of the edge and the new one can have rank k - 1
+            // only (rare: the elimination screen of fullRank() decides at once otherwise). Then the constraints of
+            // the edge's ends that pass within eps of the new vertex join its tight set, and if that is still not
+            // rank k, linkNewFace tests the vertex's keys.
+            V.lowRank = common.size() == k_ ? !fullRank(pool_.data() + tightBlock)
+                                            : rank(pool_.data() + tightBlock, common.size()) < static_cast<int>(k_);
+            if (V.lowRank)
+                completeTightSet(nv, u, w);
             V.nbrs = nbrsBlock;
             V.nbrsClass = static_cast<std::uint8_t>(0U);
             pool_[nbrsBlock] = u;
@@ -733,22 +843,27 @@ namespace cablenav::planning
             fOf(nv) = 0.0;
             setMark(nv, stamp_);
             std::uint32_t *nbu = nbrsOf(U);
-            *std::find(nbu, nbu + U.numNbrs, w) = static_cast<std::uint32_t>(nv);
+            std::uint32_t *edge = std::find(nbu, nbu + U.numNbrs, w);
+            if (edge == nbu + U.numNbrs)
+                throw std::logic_error("Polytope::clip: adjacency not symmetric");
+            *edge = static_cast<std::uint32_t>(nv);
             ++work_;
             pushHeap(nv);
             face.push_back(static_cast<std::uint32_t>(nv));
         }
 
         // 5. drop the edges to outside vertices from the on-plane vertices, then delete those.
-        for (std::size_t i = 0; i < numAdjacentOnPlane; ++i)
+        // (Without stray outside vertices exactly the first numAdjacentOnPlane have such edges.)
+        for (std::size_t i = 0; i < (stray ? onPlane.size() : numAdjacentOnPlane); ++i)
         {
             Slot &so = slots_[onPlane[i]];
             std::uint32_t *nbo = nbrsOf(so);
             std::uint32_t *end = std::remove_if(nbo, nbo + so.numNbrs,
                                                 [&](std::uint32_t nb)
                                                 { return stampOf(nb) == stamp_ && fOf(nb) > tol_; });
+            if (end != nbo + so.numNbrs || i < numAdjacentOnPlane)
+                face.push_back(onPlane[i]);
             so.numNbrs = static_cast<std::uint32_t>(end - nbo);
-            face.push_back(onPlane[i]);
         }
         for (std::uint32_t w : outside)
             freeVertex(w);
@@ -807,7 +922,7 @@ namespace cablenav::planning
             const std::size_t m = sx.numTight - 1;  // tight[m] == h
             if (m < r)
                 continue;
-            if (m == k_ - 1)
+            if (m == k_ - 1 && !sx.lowRank)
             {
                 for (std::size_t drop = 0; drop < m; ++drop)
                 {
@@ -998,7 +1113,7 @@ namespace cablenav::planning
         std::ostringstream msg;
         const double slack = 100.0 * tol_ + 1e-12;
         std::size_t numAlive = 0;
-        std::vector<std::uint32_t> common;
+        std::vector<std::uint32_t> common, near;
         for (std::size_t v = 0; v < slots_.size(); ++v)
         {
             const Slot &sv = slots_[v];
@@ -1029,7 +1144,21 @@ namespace cablenav::planning
                 msg << "vertex " << v << ": tight set not sorted/unique\n";
             const int rv = rank(tb, sv.numTight);
             if (rv != static_cast<int>(k_))
-                msg << "vertex " << v << ": tight set has rank " << rv << "\n";
+            {
+                // non-strict: rank k - 1 where no rank-k set of constraints passes within eps of the vertex (a crossing
+                // of an edge by a plane of a near-parallel stack, see the class documentation)
+                bool unpinned = false;
+                if (!strict && rv == static_cast<int>(k_) - 1)
+                {
+                    near.clear();
+                    for (std::size_t i = 0; i < offsets_.size(); ++i)
+                        if (std::abs(halfspaceNormal(i).dot(x) - offsets_[i]) <= tol_ * (1.0 + 1e-6) + 1e-300)
+                            near.push_back(static_cast<std::uint32_t>(i));
+                    unpinned = rank(near.data(), near.size()) < static_cast<int>(k_);
+                }
+                if (!unpinned)
+                    msg << "vertex " << v << ": tight set has rank " << rv << "\n";
+            }
             const std::uint32_t *nb = nbrsOf(sv), *ne = nb + sv.numNbrs;
             for (const std::uint32_t *p = nb; p != ne; ++p)
             {

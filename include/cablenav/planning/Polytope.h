@@ -187,6 +187,7 @@ namespace cablenav::planning
             std::uint8_t nbrsClass = 0;
             bool alive = false;
             bool used = false;
+            bool lowRank = false;  ///< made with k tight constraints of rank k - 1 (see linkNewFace)
         };
 
         struct HeapEntry
@@ -248,12 +249,17 @@ namespace cablenav::planning
         void connect(std::size_t x, std::size_t y);
         void addTight(std::size_t v, int h);
         int rank(const std::uint32_t *halfspaces, std::size_t n) const;
+        /// adds to the tight set of new vertex v (made on edge u-w) the constraints of u and w within eps of v
+        void completeTightSet(std::size_t v, std::size_t u, std::size_t w);
+        /// rank(halfspaces, k) == k, cheaply in the usual case
+        bool fullRank(const std::uint32_t *halfspaces) const;
         void linkNewFace(const std::vector<std::uint32_t> &faceVertices, int h);
         std::size_t startVertex();
         const Slot &live(std::size_t id) const;
 
         unsigned int k_;
         double tol_;
+        double rankTol_;  ///< rank threshold on the singular values of sets of unit normals
         std::vector<double> normals_;  ///< k per halfspace
         std::vector<double> offsets_;
         std::vector<int> ids_;
