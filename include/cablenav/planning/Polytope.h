@@ -38,8 +38,11 @@ namespace cablenav::planning
     /// containing a face, the same plane twice). A new vertex's tight set is the constraints shared
     /// by the ends of its edge plus the new one, so with exact degeneracies (planes through vertices
     /// up to rounding) tight sets are exactly the constraints tight at the point, and two vertices
-    /// are adjacent exactly when the constraints tight at both have rank k - 1 (normals, rank
-    /// threshold 1e-9); this holds for degenerate vertices and for repeated planes. A clip whose
+    /// are adjacent exactly when the constraints tight at both have rank k - 1 (normals: the number of
+    /// singular values above relativeTolerance / (8 sqrt(k)), at least 1e-14 — two normals closer than that
+    /// differ by less than eps / 4 over the box, so planes called parallel cannot cut each other's faces;
+    /// the count never decreases when constraints are added); this holds for degenerate vertices and for
+    /// repeated planes. A clip whose
     /// outside set is empty changes no vertex and returns false (its halfspace is still recorded, and
     /// vertices on its plane get its id). A clip that leaves no vertex makes the polytope empty; a
     /// clip may also leave a lower-dimensional polytope (e.g. keep only a face), handled by the same
@@ -51,6 +54,17 @@ namespace cablenav::planning
     /// stays symmetric and connected), so the rank rule above then holds as "rank >= k - 1". Every
     /// vertex satisfies every halfspace within eps, and a vertex kept on a plane can lie up to about
     /// eps / sin(angle) from the exact crossing of an edge nearly parallel to that plane.
+    ///
+    /// Stacks of near-parallel planes (normals agreeing to 1e-6..1e-12, offsets to about eps, e.g. many
+    /// neighbour charts made at almost the same place): an edge whose ends are within eps of several
+    /// planes of the stack can be crossed by the next one at a point where the constraints within eps
+    /// have rank k - 1 only (they do not fix the point; the edge does). Such a vertex gets, besides the
+    /// edge's constraints and the new one, the constraints of the edge's ends within eps of it; if that
+    /// is still rank k - 1 the vertex is kept (it is a true crossing) and the new face's edges at it are
+    /// found with rank-tested keys. checkInvariants(strict = false) accepts rank k - 1 exactly when no
+    /// set of rank k passes within eps of the vertex. The graph search of a clip also goes through the
+    /// vertices on the plane: an outside vertex reached only through them (the graph is a polytope's
+    /// only up to eps) is cut too, so adjacency stays symmetric.
     ///
     /// Storage. Everything lives in a few flat arrays that are reused as vertices come and go (no heap
     /// allocation per vertex): per slot one 64-byte-aligned record of k + 2 doubles (coordinates, the value
@@ -165,9 +179,10 @@ namespace cablenav::planning
 
         /// \brief Full consistency check for tests and debugging (scans everything, O(n·m·k)):
         /// every vertex satisfies all halfspaces and those in its tight set (within 100·eps), its
-        /// tight set has rank k, adjacency is symmetric and every edge's shared tight constraints
-        /// have rank k - 1 (strict) or at least k - 1 (strict == false, which near-degenerate input
-        /// needs, see the class documentation). On failure returns false and, if why is given, a
+        /// tight set has rank k (strict == false: or k - 1 where the halfspaces within eps of the vertex
+        /// have rank below k, see "Stacks of near-parallel planes"), adjacency is symmetric and every
+        /// edge's shared tight constraints have rank k - 1 (strict) or at least k - 1 (strict == false,
+        /// which near-degenerate input needs, see the class documentation). On failure returns false and, if why is given, a
         /// description.
         bool checkInvariants(std::string *why = nullptr, bool strict = true) const;
 
@@ -187,7 +202,7 @@ namespace cablenav::planning
             std::uint8_t nbrsClass = 0;
             bool alive = false;
             bool used = false;
-            bool lowRank = false;  ///< made with k tight constraints of rank k - 1 (see linkNewFace)
+            bool lowRank = false;  ///< tight constraints of rank k - 1 only (linkNewFace tests its keys)
         };
 
         struct HeapEntry
