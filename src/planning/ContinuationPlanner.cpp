@@ -426,18 +426,22 @@ namespace cablenav::planning
             cj.nbrs.push_back({k, nan, state});
             ck.nbrs.push_back({j, nan, state});
             if (cj.P)
-            {
-                s_.noalias() = cj.phi.transpose() * d_;
-                if (s_.norm() > 1e-12)
-                    cj.P->clip(s_, 0.5 * (s_.squaredNorm() + cj.r * cj.r - ck.r * ck.r), k);
-            }
+                clipTowards(cj, d_, false, ck.r, k);
             if (ck.P)
-            {
-                s_.noalias() = -(ck.phi.transpose() * d_);
-                if (s_.norm() > 1e-12)
-                    ck.P->clip(s_, 0.5 * (s_.squaredNorm() + ck.r * ck.r - cj.r * cj.r), j);
-            }
+                clipTowards(ck, d_, true, cj.r, j);
         }
+    }
+
+    void ContinuationPlanner::clipTowards(Chart &c, const Eigen::VectorXd &d, bool reversed, double rOther, int id)
+    {
+        // the plane between c's ball and the other chart's, in c's tangent space: s·x <= (|s|² + r_c² − r_o²) / 2 with
+        // s = Φ_cᵀ d, d the ambient difference from c's centre to the other's (reversed: d points the other way)
+        if (reversed)
+            s_.noalias() = -(c.phi.transpose() * d);
+        else
+            s_.noalias() = c.phi.transpose() * d;
+        if (s_.norm() > 1e-12)
+            c.P->clip(s_, 0.5 * (s_.squaredNorm() + c.r * c.r - rOther * rOther), id);
     }
 
     void ContinuationPlanner::reclipAfterShrink(Chart &c)
@@ -450,9 +454,7 @@ namespace cablenav::planning
         {
             const Chart &ck = *charts_[e.id];
             differenceInto(c.x, ck.x, d_);
-            s_.noalias() = c.phi.transpose() * d_;
-            if (s_.norm() > 1e-12)
-                c.P->clip(s_, 0.5 * (s_.squaredNorm() + c.r * c.r - ck.r * ck.r), e.id);
+            clipTowards(c, d_, false, ck.r, e.id);
         }
     }
 

@@ -231,6 +231,7 @@ namespace cablenav::planning
         int addChart(const Eigen::VectorXd &x, double r, bool frontier, int parent = -1);
         double childRadius(double step, double deviation, double angle) const;
         void reclipAfterShrink(Chart &c);
+        void clipTowards(Chart &c, const Eigen::VectorXd &d, bool reversed, double rOther, int id);
         void clipWithNeighbours(int j);
         bool expandOne(int i, int &child);
         bool psi(const Chart &c, const Eigen::VectorXd &s);
