@@ -1,3 +1,4 @@
+#include "PolytopeTestUtil.h"
 #include "cablenav/planning/Polytope.h"
 
 #include <gtest/gtest.h>
@@ -14,6 +15,9 @@
 #include <Eigen/LU>
 
 using cablenav::planning::Polytope;
+
+using cablenav::test::randomUnit;
+using cablenav::test::nextCombination;
 
 namespace
 {
@@ -60,15 +64,6 @@ namespace
     unsigned int dim(const Tracked &t)
     {
         return t.poly.dimension();
-    }
-
-    Eigen::VectorXd randomUnit(std::mt19937 &rng, unsigned int k)
-    {
-        std::normal_distribution<double> g(0.0, 1.0);
-        Eigen::VectorXd v(k);
-        for (unsigned int i = 0; i < k; ++i)
-            v[i] = g(rng);
-        return v.normalized();
     }
 
     int numericalRank(const std::vector<Eigen::VectorXd> &rows, unsigned int k)
@@ -189,14 +184,8 @@ namespace
                         out.push_back(p);
                 }
             }
-            std::size_t i = k;
-            while (i > 0 && c[i - 1] == n - k + i - 1)
-                --i;
-            if (i == 0)
+            if (!nextCombination(c, n))
                 break;
-            ++c[i - 1];
-            for (std::size_t j = i; j < k; ++j)
-                c[j] = c[j - 1] + 1;
         }
         return out;
     }

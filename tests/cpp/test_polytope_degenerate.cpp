@@ -2,6 +2,7 @@
 // about eps): a recorded planner sequence replayed exactly, and seeded randomized stacks in k = 2, 3, 6 with the
 // invariants checked after every clip and the vertex set compared with a brute-force enumeration.
 
+#include "PolytopeTestUtil.h"
 #include "cablenav/planning/Polytope.h"
 
 #include <gtest/gtest.h>
@@ -15,6 +16,9 @@
 #include <Eigen/LU>
 
 using cablenav::planning::Polytope;
+
+using cablenav::test::randomUnit;
+using cablenav::test::nextCombination;
 
 namespace
 {
@@ -67,15 +71,6 @@ TEST(PolytopeDegenerate, RecordedChart8868StackStaysConsistent)
 
 namespace
 {
-    Eigen::VectorXd randomUnit(std::mt19937 &rng, unsigned int k)
-    {
-        std::normal_distribution<double> g(0.0, 1.0);
-        Eigen::VectorXd v(k);
-        for (unsigned int i = 0; i < k; ++i)
-            v[i] = g(rng);
-        return v.normalized();
-    }
-
     /// max of c·x over the polytope { n_i·x <= d_i } by brute force: every k-subset of the (unit) halfspaces that
     /// has a well-conditioned solution feasible within tol
     double bruteForceSupport(const std::vector<Eigen::VectorXd> &n, const std::vector<double> &d,
@@ -110,14 +105,8 @@ namespace
                         best[j] = std::max(best[j], dirs[j].dot(x));
                 }
             }
-            std::size_t i = k;
-            while (i > 0 && c[i - 1] == m - k + i - 1)
-                --i;
-            if (i == 0)
+            if (!nextCombination(c, m))
                 break;
-            ++c[i - 1];
-            for (std::size_t j = i; j < k; ++j)
-                c[j] = c[j - 1] + 1;
         }
         return static_cast<double>(found);
     }

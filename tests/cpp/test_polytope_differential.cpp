@@ -3,6 +3,7 @@
 // agree exactly (return value, work count, vertex ids in order, coordinates bit for bit, tight sets, adjacency
 // lists in order, used marks, the open vertex found), with compact() called at random points on the new one.
 
+#include "PolytopeTestUtil.h"
 #include "cablenav/planning/Polytope.h"
 
 #include "ReferencePolytope.h"
@@ -19,17 +20,10 @@
 using cablenav::planning::Polytope;
 using cablenav::reference::ReferencePolytope;
 
+using cablenav::test::randomUnit;
+
 namespace
 {
-    Eigen::VectorXd randomUnit(std::mt19937 &rng, unsigned int k)
-    {
-        std::normal_distribution<double> g(0.0, 1.0);
-        Eigen::VectorXd v(k);
-        for (unsigned int i = 0; i < k; ++i)
-            v[i] = g(rng);
-        return v.normalized();
-    }
-
     /// first difference between the two polytopes, empty if none
     std::string difference(const Polytope &p, const ReferencePolytope &q)
     {
