@@ -96,6 +96,7 @@ add_library(cablenav_problem
   src/problem/PrecheckedPlanner.cpp
   src/problem/Corridor.cpp
   src/problem/BenchmarkLog.cpp
+  src/problem/RunWatchdog.cpp
   src/problem/ParameterCheck.cpp
   src/problem/TextCheck.cpp)
 target_compile_definitions(cablenav_problem PRIVATE CABLENAV_VERSION="${PROJECT_VERSION}")

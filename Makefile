@@ -82,15 +82,21 @@ table1-quick: python
 T1FULL := benchmarks/results/table1-full
 T1FULL_SAMPLING_LOGS ?= $(T1FULL)/sampling
 T1FULL_CONTINUATION_LOGS ?= $(T1FULL)/continuation
+# A run still in its planner 120 s past its time limit (OMPL's BIT* sampler once ran 13 min over) is recorded as
+# "Overrun" and the process exits 3 (benchmark.overrun_limit); RESUME_LOOP runs the command again until it ends
+# otherwise, so that a soak finishes unattended.
+RESUME_LOOP = while true; do "$$@"; rc=$$?; [ $$rc -eq 3 ] || exit $$rc; echo "make: a run overran; resuming"; done
 table1-full: python
+	@set -- $(VENV)/bin/cablenav bench benchmarks/table1/full/sampling/*.cfg benchmarks/table1/full/continuation/*.cfg \
+	  --resume; $(RESUME_LOOP)
 	$(VENV)/bin/cablenav bench benchmarks/table1/full/sampling/*.cfg benchmarks/table1/full/continuation/*.cfg \
 	  --resume --db $(T1FULL).db --report $(T1FULL)-report --paper
 
 table1-full-sampling: python
-	$(VENV)/bin/cablenav bench benchmarks/table1/full/sampling/*.cfg --resume
+	@set -- $(VENV)/bin/cablenav bench benchmarks/table1/full/sampling/*.cfg --resume; $(RESUME_LOOP)
 
 table1-full-continuation: python
-	$(VENV)/bin/cablenav bench benchmarks/table1/full/continuation/*.cfg --resume
+	@set -- $(VENV)/bin/cablenav bench benchmarks/table1/full/continuation/*.cfg --resume; $(RESUME_LOOP)
 
 # the database and the report of the logs as they are (no runs): T1FULL_SAMPLING_LOGS=DIR takes the sampling logs
 # from another folder (e.g. the committed ones, benchmarks/table1-results/full/sampling)

@@ -1,8 +1,9 @@
 // cablenav_benchmark CONFIG.cfg [CONFIG.cfg ...] [--output DIR] [--time-limit S] [--run-count N] [--resume]
-//                    [--precheck on|off]
+//                    [--precheck on|off] [--overrun-limit S]
 // Runs the planners of each configuration's [planner] section on its problem with ompl::tools::Benchmark (one
 // benchmark, and one OMPL log, per space) and prints one line per run. Bad input: one line on stderr, exit 2.
-// Each log is rewritten after every run; --resume runs only what the logs lack; Ctrl-C saves and exits 130.
+// Each log is rewritten after every run; --resume runs only what the logs lack; Ctrl-C saves and exits 130; a run
+// that overruns its time limit by --overrun-limit s is recorded as "Overrun" and the process exits 3.
 #include <cstdlib>
 #include <optional>
 #include <cstring>
@@ -21,7 +22,7 @@ int main(int argc, char **argv)
     std::string output;
     bool resume = false;
     std::optional<bool> precheck;
-    double timeLimit = 0, runCount = 0;
+    double timeLimit = 0, runCount = 0, overrunLimit = -1;
     for (int i = 1; i < argc; ++i)
     {
         const std::string a = argv[i];
@@ -31,6 +32,18 @@ int main(int argc, char **argv)
             resume = true;
         else if (a == "--precheck" && i + 1 < argc && (std::string(argv[i + 1]) == "on" || std::string(argv[i + 1]) == "off"))
             precheck = std::string(argv[++i]) == "on";
+        else if (a == "--overrun-limit" && i + 1 < argc)
+        {
+            const std::string v = argv[++i];
+            char *end = nullptr;
+            overrunLimit = std::strtod(v.c_str(), &end);
+            if (v.empty() || *end != '\0' || !(overrunLimit >= 0) || overrunLimit > 1e6)
+            {
+                std::cerr << "cablenav_benchmark: error: --overrun-limit: expected seconds in [0, 1e6] (0: no "
+                             "watchdog), got \"" << v << "\"\n";
+                return 2;
+            }
+        }
         else if ((a == "--time-limit" || a == "--run-count") && i + 1 < argc)
         {
             const std::string v = argv[++i];
@@ -49,6 +62,7 @@ int main(int argc, char **argv)
         {
             std::cout << "usage: cablenav_benchmark CONFIG.cfg [CONFIG.cfg ...] [--output DIR] [--time-limit S]\n"
                          "                          [--run-count N] [--resume] [--precheck on|off]\n"
+                         "                          [--overrun-limit S]\n"
                          "  CONFIG: a problem file (or a file with benchmark.problem = PATH) with a [benchmark]\n"
                          "  section (time_limit s, mem_limit MB, run_count, output) and a [planner] section listing\n"
                          "  planners (atlas-astar =, rrtconnect:atlas =, ...) and their parameters\n"
@@ -56,12 +70,15 @@ int main(int argc, char **argv)
                          "  run. --resume: keep the runs the logs hold, run only the missing ones. Ctrl-C: the\n"
                          "  current run finishes, the logs are saved, exit 130.\n"
                          "  --precheck on: the det J sign certificate before each run's search (default: the\n"
-                         "  configuration's [space] precheck, else off: the search itself is timed).\n";
+                         "  configuration's [space] precheck, else off: the search itself is timed).\n"
+                         "  --overrun-limit S: a run still in its planner S s past its time limit (default: the\n"
+                         "  configuration's overrun_limit, else 120; 0: never) is recorded as a failed run\n"
+                         "  (planner status Overrun), the log is saved and the process exits 3; --resume goes on.\n";
             return 0;
         }
         else if (!a.empty() && a[0] == '-')
         {
-            std::cerr << "cablenav_benchmark: error: unknown option " << a << " (expected --output DIR, --time-limit S, --run-count N, --resume or --precheck on|off)\n";
+            std::cerr << "cablenav_benchmark: error: unknown option " << a << " (expected --output DIR, --time-limit S, --run-count N, --resume, --precheck on|off or --overrun-limit S)\n";
             return 2;
         }
         else
@@ -88,6 +105,8 @@ int main(int argc, char **argv)
                 req.runCount = static_cast<unsigned int>(runCount);
             if (precheck)
                 req.precheck = precheck;
+            if (overrunLimit >= 0)
+                req.overrunLimit = overrunLimit;
             jobs.emplace_back(std::move(pb), std::move(req));
         }
         for (const auto &[pb, req] : jobs)

@@ -693,6 +693,15 @@ def add_bench(sub) -> argparse.ArgumentParser:
     p.add_argument("--output", metavar="DIR", default=None, help="folder of the logs (default: each file's output)")
     p.add_argument("--time-limit", type=_finite_float, default=0.0, metavar="S", help="override time_limit (s)")
     p.add_argument("--run-count", type=int, default=0, metavar="N", help="override run_count")
+    p.add_argument(
+        "--overrun-limit",
+        type=_finite_float,
+        default=None,
+        metavar="S",
+        help="seconds a run may go on past its time limit before it is abandoned, recorded as a failed run "
+        '(planner status "Overrun") and the process ends with exit status 3 (run again with --resume to go on); '
+        "0: never (default: the file's overrun_limit, else 120)",
+    )
     p.add_argument("--db", metavar="DB", default=None, help="Planner Arena database to write (default: none)")
     p.add_argument("--report", metavar="DIR", default=None, help="write the report of DB into DIR (needs --db)")
     p.add_argument("--paper", action="store_true", help="the report sets the paper's Table 1 beside ours")
@@ -718,6 +727,8 @@ def run_bench(args) -> int:
         raise CliError("--report needs --db")
     if args.run_count < 0 or args.time_limit < 0:
         raise CliError("--run-count and --time-limit: expected positive numbers")
+    if args.overrun_limit is not None and not 0 <= args.overrun_limit <= 1e6:
+        raise CliError("--overrun-limit: expected seconds in [0, 1e6] (0: no watchdog)")
     logs: List[str] = []
     for config in args.configs:
         if not os.path.isfile(config):
@@ -731,6 +742,7 @@ def run_bench(args) -> int:
                 progress=lambda line: print(line, flush=True),
                 resume=args.resume,
                 precheck=None if args.precheck is None else args.precheck == "on",
+                overrun_limit=args.overrun_limit,
             )
         except KeyboardInterrupt as e:  # the C++ runner saved every finished run
             sys.stderr.write(f"{PROG}: bench: {config}: {_one_line(str(e) or 'interrupted')}\n")

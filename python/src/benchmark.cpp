@@ -15,7 +15,7 @@ namespace cablenav::python
     namespace
     {
         problem::BenchmarkRequest request(const problem::Problem &pb, const std::string &output, double timeLimit,
-                                          int runCount)
+                                          int runCount, std::optional<double> overrunLimit)
         {
             problem::BenchmarkRequest req = problem::benchmarkRequest(pb);
             if (!output.empty())
@@ -28,6 +28,12 @@ namespace cablenav::python
                 throw InputError("--run-count: expected at most 1e6");
             if (runCount > 0)
                 req.runCount = static_cast<unsigned int>(runCount);
+            if (overrunLimit)
+            {
+                if (!(*overrunLimit >= 0) || *overrunLimit > 1e6)
+                    throw InputError("--overrun-limit: expected seconds in [0, 1e6] (0: no watchdog)");
+                req.overrunLimit = *overrunLimit;
+            }
             return req;
         }
     }  // namespace
@@ -48,9 +54,10 @@ namespace cablenav::python
         m.def(
             "run_benchmark",
             [](const std::string &config, const std::string &output, double timeLimit, int runCount,
-               const std::function<void(const std::string &)> &progress, bool resume, std::optional<bool> precheck) {
+               const std::function<void(const std::string &)> &progress, bool resume, std::optional<bool> precheck,
+               std::optional<double> overrunLimit) {
                 const problem::Problem pb = problem::loadBenchmarkConfig(config);
-                problem::BenchmarkRequest req = request(pb, output, timeLimit, runCount);
+                problem::BenchmarkRequest req = request(pb, output, timeLimit, runCount, overrunLimit);
                 if (precheck)
                     req.precheck = precheck;
                 // planning runs in OMPL's benchmark threads: release the GIL, take it back for each progress line
@@ -65,12 +72,14 @@ namespace cablenav::python
                     resume);
             },
             "config"_a, "output"_a = "", "time_limit"_a = 0.0, "run_count"_a = 0, "progress"_a = nb::none(),
-            "resume"_a = false, "precheck"_a = nb::none(),
+            "resume"_a = false, "precheck"_a = nb::none(), "overrun_limit"_a = nb::none(),
             "Run the benchmark of a configuration file ([benchmark], [planner] sections); one OMPL log per space,\n"
             "rewritten after every run. output / time_limit / run_count override the file's values when given.\n"
             "resume: run only the runs the existing logs lack. SIGINT: the logs are saved, KeyboardInterrupt is\n"
             "raised. precheck (None: the file's [space] precheck, else off) tries the det J sign certificate before\n"
-            "each run. Returns the log files.");
+            "each run. overrun_limit (None: the file's benchmark.overrun_limit, default 120 s; 0: none): a run still\n"
+            "in its planner that long past its time limit is recorded as an \"Overrun\" failure and the process\n"
+            "ends with exit status 3 (resume goes on). Returns the log files.");
         m.def(
             "read_benchmark_config",
             [](const std::string &config) {
@@ -82,6 +91,7 @@ namespace cablenav::python
                 d["time_limit"] = req.timeLimit;
                 d["mem_limit"] = req.memLimit;
                 d["run_count"] = req.runCount;
+                d["overrun_limit"] = req.overrunLimit;
                 d["output"] = req.output;
                 d["planners"] = req.planners;
                 return d;

@@ -8,7 +8,9 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/spaces/constraint/AtlasStateSpace.h>
@@ -21,6 +23,7 @@
 #include "cablenav/problem/Planning.h"
 #include "cablenav/problem/PlanningContext.h"
 #include "cablenav/problem/PrecheckedPlanner.h"
+#include "cablenav/problem/RunWatchdog.h"
 
 #ifndef CABLENAV_VERSION
 #define CABLENAV_VERSION "0.0.0"
@@ -67,6 +70,11 @@ namespace cablenav::problem
         if (runs != std::floor(runs) || runs > 1e6)
             throw ProblemFileError(file, "benchmark.run_count", "expected a positive integer (at most 1e6)");
         r.runCount = static_cast<unsigned int>(runs);
+        r.overrunLimit = number(c, "benchmark.overrun_limit", r.overrunLimit, false);
+        if (!(r.overrunLimit >= 0) || r.overrunLimit > 1e6)
+            throw ProblemFileError(file, "benchmark.overrun_limit",
+                                   "expected seconds in [0, 1e6] (0: no watchdog), got \"" +
+                                       c.sections.at("benchmark.overrun_limit") + "\"");
         auto out = c.sections.find("benchmark.output");
         if (out != c.sections.end())
         {
@@ -238,6 +246,35 @@ namespace cablenav::problem
         InterruptGuard guard;
         std::vector<std::string> logs;
         std::size_t runIndex = 0;
+
+        // the watchdog: a run still in its planner overrunLimit s past its time limit is written to the log as an
+        // abandoned run and the process ends (the planner's thread cannot be stopped); the last log saved (or the
+        // one the run started from) is what it adds that run to
+        std::mutex saveMutex;
+        BenchmarkLog lastSaved;
+        std::string currentFile, currentPlanner, currentRow;
+        RunWatchdog watchdog([&](double elapsed) {
+            std::lock_guard<std::mutex> lock(saveMutex);
+            BenchmarkLog merged = lastSaved;
+            merged.addRun(currentPlanner, {{"time REAL", std::to_string(elapsed)},
+                                           {"solved BOOLEAN", "0"},
+                                           {"verified BOOLEAN", "0"},
+                                           {"planner status STRING", "Overrun"},
+                                           {"overrun BOOLEAN", "1"}});
+            merged.setVersionLine(versionLine);
+            merged.setRunsPerPlanner(request.runCount);
+            merged.save(currentFile);
+            std::fprintf(stderr,
+                         "cablenav bench: %s on %s is still running %.1f s after its start (time limit %g s, "
+                         "overrun limit %g s): the run is abandoned and recorded as a failed run (planner status "
+                         "\"Overrun\") in %s; the process ends with exit status %d, run again with --resume to go "
+                         "on\n",
+                         currentPlanner.substr(currentPlanner.find('_') + 1).c_str(), currentRow.c_str(), elapsed, request.timeLimit, request.overrunLimit,
+                         currentFile.c_str(), runOverrunExitStatus);
+            std::fflush(stderr);
+            std::fflush(stdout);
+            std::_Exit(runOverrunExitStatus);
+        });
         for (std::size_t g = 0; g < groups.size(); ++g)
         {
             const SpaceKind kind = groups[g].first;
@@ -283,7 +320,7 @@ namespace cablenav::problem
                 bench.addExperimentParameter("cablenav_version", "STRING", version());
 
                 // the log on disk: the runs it held before, and every run of this benchmark finished so far
-                auto saveLog = [&, file]() {
+                auto currentLog = [&, file]() {
                     std::ostringstream text;
                     bench.saveResultsToStream(text);
                     std::istringstream in(text.str());
@@ -293,13 +330,23 @@ namespace cablenav::problem
                     merged.merge(now);
                     merged.setVersionLine(versionLine);
                     merged.setRunsPerPlanner(request.runCount);
-                    merged.save(file);
                     return merged;
+                };
+                auto saveLog = [&, file]() {
+                    std::lock_guard<std::mutex> lock(saveMutex);
+                    lastSaved = currentLog();
+                    lastSaved.save(file);
+                    return lastSaved;
                 };
 
                 bench.setPreRunEvent([&](const ob::PlannerPtr &planner) {
                     if (runIndex > 0)
                         saveLog();  // the run that just finished is on disk before the next one starts
+                    else
+                    {
+                        std::lock_guard<std::mutex> lock(saveMutex);
+                        lastSaved = currentLog();  // the header, for a first run the watchdog would record
+                    }
                     if (interruptRequested)
                         throw StopBenchmark();
                     // every run starts from an empty atlas (its anchors, start and goal, stay)
@@ -319,8 +366,18 @@ namespace cablenav::problem
                     // drops its sample set and its solve() would rebuild it while that thread reads its size
                     // (a null dereference in BITstar::ImplicitGraph::numSamples under `make stress-sanitize`)
                     planner->setup();
+                    {
+                        std::lock_guard<std::mutex> lock(saveMutex);
+                        currentFile = file;
+                        currentPlanner = "geometric_" + planner->getName();  // ompl::tools::Benchmark's name
+                        currentRow = config.name;
+                    }
+                    watchdog.arm(request.overrunLimit > 0 ? request.timeLimit + request.overrunLimit : 0.0);
                 });
                 bench.setPostRunEvent([&](const ob::PlannerPtr &planner, ompl::tools::Benchmark::RunProperties &run) {
+                    if (!watchdog.disarm())
+                        for (;;)  // the watchdog is recording this run and ending the process
+                            std::this_thread::sleep_for(std::chrono::seconds(1));
                     ++runIndex;
                     const auto pdef = planner->getProblemDefinition();
                     const bool exact = pdef->hasExactSolution();
@@ -338,6 +395,7 @@ namespace cablenav::problem
                     if (certified || (cp != nullptr && cp->provedInfeasible()))
                         status = "Infeasible";
                     run["det J certificate BOOLEAN"] = certified ? "1" : "0";
+                    run["overrun BOOLEAN"] = "0";
                     std::size_t charts = cp != nullptr ? cp->chartCount() : ctx.charts();
                     bool verified = false;
                     std::ostringstream line;
@@ -385,6 +443,7 @@ namespace cablenav::problem
                 {
                     stopped = true;
                 }
+                watchdog.disarm();
                 ompl::msg::useOutputHandler(handler);
                 ompl::msg::setLogLevel(level);
                 log = saveLog();

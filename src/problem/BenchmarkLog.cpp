@@ -132,6 +132,22 @@ namespace cablenav::problem
         return parse(in, file);
     }
 
+    void BenchmarkLog::addRun(const std::string &name,
+                              const std::vector<std::pair<std::string, std::string>> &values)
+    {
+        BenchmarkLog one;
+        Planner p;
+        p.name = name;
+        p.runs.emplace_back();
+        for (const auto &[property, value] : values)
+        {
+            p.properties.push_back(property);
+            p.runs.back().push_back(value);
+        }
+        one.planners_.push_back(std::move(p));
+        merge(one);
+    }
+
     void BenchmarkLog::merge(const BenchmarkLog &other)
     {
         if (header_.empty())

@@ -22,7 +22,15 @@ namespace cablenav::problem
         /// `cablenav bench --precheck`), else the configuration's [space] precheck, else off — a benchmark times
         /// the search itself unless asked otherwise
         std::optional<bool> precheck;
+        /// s a run may go on past timeLimit before the watchdog abandons it (benchmark.overrun_limit; 0: never).
+        /// Some of OMPL's planners do not return when their time is up (BIT*'s informed sampler once ran 13 minutes
+        /// past a 20 s limit): such a run is recorded as a failed run with planner status "Overrun", the log is
+        /// saved and the process ends with exit status runOverrunExitStatus; --resume goes on with the next run.
+        double overrunLimit = 120.0;
     };
+
+    /// \brief The exit status of a process whose benchmark run overran (BenchmarkRequest::overrunLimit).
+    constexpr int runOverrunExitStatus = 3;
 
     /// \brief Read the [benchmark] and [planner] sections of a configuration loaded with loadBenchmarkConfig.
     BenchmarkRequest benchmarkRequest(const Problem &config);
@@ -31,7 +39,8 @@ namespace cablenav::problem
     /// OMPL log per space, "<output>/<problem>_<space>.log". Every run gets the properties
     ///   verified BOOLEAN, min margin REAL, violations INTEGER, pose path length REAL, charts INTEGER,
     ///   planner status STRING ("Infeasible" for a proof, by exhaustion or by the det J certificate),
-    ///   det J certificate BOOLEAN (the run was answered by the certificate, without search)
+    ///   det J certificate BOOLEAN (the run was answered by the certificate, without search),
+    ///   overrun BOOLEAN (1 only for a run the watchdog abandoned: see BenchmarkRequest::overrunLimit)
     /// (the verifier's view of the raw path, the problem's cost metric); the log's version line names OMPL 1.5.2 and
     /// cablenav; the experiment parameter "precheck" says whether the certificate was tried. \p progress gets one
     /// line per run. Returns the log files written.
@@ -41,7 +50,10 @@ namespace cablenav::problem
     /// run again: only the missing ones are, and their runs are merged into that log. SIGINT (Ctrl-C) while it runs
     /// lets the current run finish, saves the logs and throws BenchmarkInterrupted (a second Ctrl-C ends the
     /// process at once, the logs holding every run finished before). Every planner and parameter is checked (as
-    /// checkBenchmark) before the first run.
+    /// checkBenchmark) before the first run. A run still inside the planner overrunLimit s after its time limit is
+    /// written to the log as a failed run (time = the seconds it had run, solved 0, planner status "Overrun",
+    /// overrun 1) and the process ends at once with exit status runOverrunExitStatus (the planner's thread cannot
+    /// be stopped), with a message on stderr; run again with \p resume to go on.
     std::vector<std::string> runBenchmark(const Problem &config, const BenchmarkRequest &request,
                                           const std::function<void(const std::string &)> &progress = {},
                                           bool resume = false);

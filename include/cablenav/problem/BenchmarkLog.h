@@ -2,6 +2,7 @@
 
 #include <iosfwd>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cablenav::problem
@@ -31,6 +32,10 @@ namespace cablenav::problem
         /// \brief Add the runs of \p other's planners (matched by name; new planners appended). Run properties are
         /// matched by name: a property a run lacks is written empty (NULL in the database).
         void merge(const BenchmarkLog &other);
+
+        /// \brief Add one run of planner \p name ("geometric_SPEC"; a new planner block if absent) with the given
+        /// ("name TYPE", value) run properties; the planner's other properties are empty in that run (as merge).
+        void addRun(const std::string &name, const std::vector<std::pair<std::string, std::string>> &values);
 
         /// \brief Runs recorded for planner \p name (0 if absent).
         std::size_t runCount(const std::string &name) const;
