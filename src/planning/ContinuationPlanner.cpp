@@ -261,6 +261,8 @@ namespace cablenav::planning
         freeDataStates();
         charts_.clear();
         nn_.clear();
+        shortcutScreens_.clear();
+        shortcutChecks_.clear();
         maxRadius_ = 0;
         message_.clear();
         infeasible_ = false;
@@ -694,9 +696,7 @@ namespace cablenav::planning
         out.assign(1, path.front());
         if (path.size() < 2)
             return true;
-        auto usable = [&](std::size_t a, std::size_t b) {
-            return staged_ ? screenValid(path[a], path[b]) : motionValid(path[a], path[b]);
-        };
+        auto usable = [&](std::size_t a, std::size_t b) { return shortcutValid(path, ids, a, b, !staged_); };
         std::size_t i = 0;
         while (i + 1 < path.size())
         {
@@ -719,7 +719,7 @@ namespace cablenav::planning
                     else
                         hi = mid;
                 }
-                while (staged_ && lo > i + 1 && !motionValid(path[i], path[lo]))
+                while (staged_ && lo > i + 1 && !shortcutValid(path, ids, i, lo, true))
                     lo = i + (lo - i) / 2;
             }
             if (staged_ && lo == i + 1 && ids[i] >= 0 && ids[i + 1] >= 0 && !confirmEdge(ids[i], ids[i + 1]))
@@ -728,6 +728,23 @@ namespace cablenav::planning
             i = lo;
         }
         return true;
+    }
+
+    bool ContinuationPlanner::shortcutValid(const std::vector<Eigen::VectorXd> &path, const std::vector<int> &ids,
+                                            std::size_t a, std::size_t b, bool whole)
+    {
+        auto check = [&] { return whole ? motionValid(path[a], path[b]) : screenValid(path[a], path[b]); };
+        if (ids[a] < 0 || ids[b] < 0 || ids[a] == ids[b])
+            return check();
+        const auto lo = static_cast<std::uint64_t>(std::min(ids[a], ids[b]));
+        const auto hi = static_cast<std::uint64_t>(std::max(ids[a], ids[b]));
+        auto &memo = whole ? shortcutChecks_ : shortcutScreens_;
+        const auto [it, added] = memo.try_emplace(lo << 32 | hi, false);
+        if (added)
+            it->second = check();
+        else
+            ++shortcutReuses_;
+        return it->second;
     }
 
     int ContinuationPlanner::connectQueryState(const Eigen::VectorXd &x)

@@ -815,3 +815,99 @@ TEST(ContinuationLazyConfirmation, PathsAreMadeOfWholeCheckedMotionsWhateverTheS
             EXPECT_LE(run.refuted, run.confirmations);
         }
 }
+
+namespace
+{
+    /// the context's own staged validator, recording the motions it whole-checks (screens pass through)
+    class CountingValidator : public manifold::StagedMotionValidator
+    {
+    public:
+        CountingValidator(const ompl::base::SpaceInformationPtr &si, ompl::base::MotionValidatorPtr real)
+          : manifold::StagedMotionValidator(si), real_(std::move(real)),
+            staged_(dynamic_cast<const manifold::StagedMotionValidator *>(real_.get()))
+        {
+        }
+        bool checkMotion(const ompl::base::State *a, const ompl::base::State *b) const override
+        {
+            record(a, b);
+            return real_->checkMotion(a, b);
+        }
+        bool checkMotion(const ompl::base::State *a, const ompl::base::State *b,
+                         std::pair<ompl::base::State *, double> &last) const override
+        {
+            record(a, b);
+            return real_->checkMotion(a, b, last);
+        }
+        bool screenMotion(const ompl::base::State *a, const ompl::base::State *b) const override
+        {
+            return staged_->screenMotion(a, b);
+        }
+        Verdict checkVerdict(const ompl::base::State *a, const ompl::base::State *b) const override
+        {
+            record(a, b);
+            return staged_->checkVerdict(a, b);
+        }
+        mutable std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> motions;
+
+    private:
+        void record(const ompl::base::State *a, const ompl::base::State *b) const
+        {
+            motions.emplace_back(*a->as<ob::ConstrainedStateSpace::StateType>(),
+                                 *b->as<ob::ConstrainedStateSpace::StateType>());
+        }
+        ompl::base::MotionValidatorPtr real_;
+        const manifold::StagedMotionValidator *staged_;
+    };
+}  // namespace
+
+TEST(PaperMultiQuery, ARepeatedQueryDoesNotCheckTheMotionsBetweenChartCentresAgain)
+{
+    // smoothing's checks between two chart centres are kept with the atlas (the centres never move): the same
+    // query asked again gives the same path and runs the whole check only on motions from or to its start and goal
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    problem::seedRandom(3);
+    const auto pb = test::loadPaperProblem("robot1_qs_qg");
+    problem::PlanningContext ctx(pb, "atlas-astar", {{"precheck", "false"}});
+    const auto si = ctx.spaceInformation();
+    auto counting = std::make_shared<CountingValidator>(si, si->getMotionValidator());
+    si->setMotionValidator(counting);
+    ASSERT_TRUE(problem::solve(ctx, 120).verified);
+
+    // the same point (angles modulo 2 pi: a motion's end is expressed next to its start)
+    auto same = [](const Eigen::VectorXd &x, const Eigen::VectorXd &y) {
+        for (Eigen::Index j = 0; j < x.size(); ++j)
+            if (std::abs(std::remainder(x[j] - y[j], 2 * M_PI)) > 1e-9)
+                return false;
+        return true;
+    };
+    std::vector<std::size_t> betweenCentres, whole;
+    std::vector<std::vector<Eigen::VectorXd>> paths;
+    for (int q = 0; q < 2; ++q)
+    {
+        ctx.setQuery(pb.goal, pb.start);
+        counting->motions.clear();
+        const auto r = problem::solve(ctx, 120);
+        ASSERT_TRUE(r.verified) << r.status << ": " << r.message;
+        const auto &geo = *ctx.setup()->getProblemDefinition()->getSolutionPath()->as<og::PathGeometric>();
+        std::vector<Eigen::VectorXd> states;
+        for (std::size_t i = 0; i < geo.getStateCount(); ++i)
+            states.push_back(*geo.getState(i)->as<ob::ConstrainedStateSpace::StateType>());
+        const Eigen::VectorXd &xs = states.front(), &xg = states.back();  // the query's start and goal
+        std::size_t n = 0;
+        for (const auto &[a, b] : counting->motions)
+            if (!same(a, xs) && !same(a, xg) && !same(b, xs) && !same(b, xg))
+                ++n;
+        betweenCentres.push_back(n);
+        whole.push_back(counting->motions.size());
+        paths.push_back(states);
+    }
+    ASSERT_EQ(paths[0].size(), paths[1].size());
+    for (std::size_t i = 0; i < paths[0].size(); ++i)
+        EXPECT_LT((paths[0][i] - paths[1][i]).norm(), 1e-12) << "state " << i;
+    RecordProperty("whole_checks_reverse", std::to_string(whole[0]));
+    RecordProperty("whole_checks_repeat", std::to_string(whole[1]));
+    EXPECT_GT(betweenCentres[0], 0u) << "the reverse query checked no motion between chart centres: the test is void";
+    EXPECT_EQ(betweenCentres[1], 0u) << "the repeated query checked motions between chart centres again ("
+                                     << betweenCentres[0] << " the first time; whole checks " << whole[0] << ", "
+                                     << whole[1] << ")";
+}

@@ -1,9 +1,11 @@
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -55,7 +57,8 @@ namespace cablenav::planning
     /// first relaxes them, and the result is cached. With a manifold::StagedMotionValidator (cablenav's), the
     /// search relaxes edges that pass its screen, and the whole check runs on the motions of the path found (with
     /// smoothing: on the shortcuts kept and on the edges no shortcut replaces); an edge that fails it leaves the graph and the search starts again (a lazy roadmap search): a returned path
-    /// is made of motions that passed the whole check, and an edge the whole check could not decide
+    /// is made of motions that passed the whole check (smoothing's screens and whole checks between two chart
+    /// centres are remembered with the atlas, so a later query on it does not pay them again), and an edge the whole check could not decide
     /// (Verdict::Undecided) blocks a proof of "no path". Children whose centre is invalid (si->isValid: off M⁺, out
     /// of bounds, infeasible) become frontier charts: they bound their neighbours' polytopes and are never
     /// expanded. Every chart with a valid centre is expanded before "no path" is claimed, whether or not the
@@ -254,6 +257,10 @@ namespace cablenav::planning
         std::vector<int> shortestPath(int from, int to) const;
         bool smooth(const std::vector<Eigen::VectorXd> &path, const std::vector<int> &ids,
                     std::vector<Eigen::VectorXd> &out);
+        /// smoothing's motion checks between path[a] and path[b]: between two chart centres (ids >= 0) the answer
+        /// is remembered with the atlas (the centres never move), so later queries on it do not pay again
+        bool shortcutValid(const std::vector<Eigen::VectorXd> &path, const std::vector<int> &ids, std::size_t a,
+                           std::size_t b, bool whole);
         bool pathPoints(Search &s, std::vector<Eigen::VectorXd> &out);
         void freeDataStates() const;
 
@@ -288,6 +295,10 @@ namespace cablenav::planning
         bool infeasible_ = false;
         ProofTerms proofTerms_;
         std::size_t edgeChecks_ = 0, edgeConfirmations_ = 0, edgesRefuted_ = 0;
+        /// answers of smoothing's screens and whole checks between chart centres, by the unordered pair of charts
+        /// (a segment's verdict does not depend on the direction it is checked in)
+        std::unordered_map<std::uint64_t, bool> shortcutScreens_, shortcutChecks_;
+        std::size_t shortcutReuses_ = 0;
         bool lazyConfirmation_ = true;
         const manifold::StagedMotionValidator *staged_ = nullptr;
 
