@@ -47,7 +47,13 @@ namespace cablenav::model
         Mat6 Js = data.J;
         Js.bottomRows<3>() /= L;
         data.lu.compute(Js);
-        data.rcondJ = data.lu.rcond();
+        // the reciprocal condition number in the 1-norm, 1 / (|Js|_1 |Js⁻¹|_1), from the inverse every feasible
+        // pose needs anyway: exact, and cheaper than LU's rcond() estimate (a lower bound of |Js⁻¹|_1 by repeated
+        // solves, 6 % of a search's samples)
+        const Mat6 JsInv = data.lu.inverse();
+        const double normJs = Js.cwiseAbs().colwise().sum().maxCoeff();
+        const double normInv = JsInv.cwiseAbs().colwise().sum().maxCoeff();
+        data.rcondJ = normJs > 0 && normInv > 0 && std::isfinite(normInv) ? 1.0 / (normJs * normInv) : 0.0;
         data.detJ = data.lu.determinant() * L * L * L;
         data.singular = !(data.rcondJ >= magic::singularRcond) || !data.l.allFinite() || data.l.minCoeff() <= 0;
         if (data.singular)
@@ -64,7 +70,7 @@ namespace cablenav::model
         }
         else
         {
-            data.Jinv = data.lu.inverse();
+            data.Jinv = JsInv;
             data.Jinv.rightCols<3>() /= L;
             data.f0 = data.Jinv * data.w0;
             const Mat6 JE = data.Jinv * data.Einv;

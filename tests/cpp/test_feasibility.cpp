@@ -211,6 +211,34 @@ TEST(Feasibility, SingularJacobianIsInfeasibleNotNaN)
     EXPECT_LT(d.minMargin, 0);
 }
 
+TEST(Feasibility, ConditionNumberIsTheExactOneNormOneOfTheScaledScrewJacobian)
+{
+    // rcondJ = 1 / (|Js|_1 |Js⁻¹|_1), Js = J with its moment rows divided by the characteristic length: checked
+    // against an independent full-pivoting inverse, and against Eigen's estimate, which can only be larger
+    // (it under-estimates |Js⁻¹|_1)
+    const HexapodModel m = generalHexapod(nullptr);
+    std::mt19937 rng(11);
+    HexapodData d;
+    const Pose centre = (Pose() << 10, -20, 400, 0.3, 0.4, -0.2).finished();
+    int checked = 0;
+    for (int t = 0; t < 200; ++t)
+    {
+        const Pose q = test::randomPoseNear(rng, centre, 150, 1.2);
+        computeFeasibility(m, q, d);
+        if (!d.l.allFinite() || d.l.minCoeff() <= 0)
+            continue;
+        Mat6 Js = d.J;
+        Js.bottomRows<3>() /= m.characteristicLength();
+        const Mat6 inv = Eigen::FullPivLU<Mat6>(Js).inverse();
+        const double exact = 1.0 / (Js.cwiseAbs().colwise().sum().maxCoeff() * inv.cwiseAbs().colwise().sum().maxCoeff());
+        EXPECT_NEAR(d.rcondJ, exact, 1e-8 * exact) << "pose " << t;
+        EXPECT_LE(d.rcondJ, Eigen::PartialPivLU<Mat6>(Js).rcond() * (1 + 1e-9)) << "pose " << t;
+        EXPECT_EQ(d.singular, !(exact >= magic::singularRcond));
+        ++checked;
+    }
+    EXPECT_GT(checked, 150);
+}
+
 TEST(PaperFacts, Robot1StartGoalFeasibleSegmentNot)
 {
     const auto pb = test::loadPaperProblem("robot1_qs_qg");

@@ -12,7 +12,7 @@ namespace cablenav::model
     namespace magic
     {
         /// J (with its moment rows divided by the model's characteristic length) whose reciprocal condition
-        /// number estimate is below this is treated as singular: the pose is infeasible.
+        /// number (1-norm) is below this is treated as singular: the pose is infeasible.
         constexpr double singularRcond = 1e-12;
     }  // namespace magic
 
@@ -27,7 +27,7 @@ namespace cablenav::model
         Mat36 u;                   ///< unit cable vectors
         Mat6 J;                    ///< screw Jacobian [u_i ; a_i x u_i], J f = w
         double detJ = 0;           ///< det J (user units)
-        double rcondJ = 0;         ///< reciprocal condition estimate of J with moment rows scaled
+        double rcondJ = 0;         ///< reciprocal 1-norm condition number of J with moment rows scaled
         bool singular = true;      ///< rcondJ < magic::singularRcond
         Eigen::PartialPivLU<Mat6> lu;  ///< of J with its moment rows divided by the characteristic length
         Vec3 c;                    ///< load point in F1, p + R g
