@@ -346,6 +346,23 @@ namespace cablenav::planning
         return staged_->checkVerdict(stateA_, stateB_);
     }
 
+    bool ContinuationPlanner::diagonalInverse(const Eigen::MatrixXd &J)
+    {
+        // J = [A | D], D = diag(d) in the last co columns, each d_r well above rounding relative to its row
+        if (!diagonalAux_ || n_ - J.rows() != k_)
+            return false;
+        const Eigen::Index co = J.rows(), m = n_ - co;
+        dinv_.resize(co);
+        for (Eigen::Index r = 0; r < co; ++r)
+        {
+            const double d = J(r, m + r);
+            if (!(std::abs(d) > 1e-12 * J.row(r).cwiseAbs().maxCoeff()) || !std::isfinite(d))
+                return false;
+            dinv_[r] = 1.0 / d;
+        }
+        return true;
+    }
+
     bool ContinuationPlanner::tangentBasis(const Eigen::VectorXd &x, Eigen::MatrixXd &basis) const
     {
         const auto &c = atlas_->getConstraint();
@@ -603,11 +620,30 @@ namespace cablenav::planning
             if (F_.norm() <= tol)
                 return true;
             con->jacobian(x_, J_);
+            g_ = -s;
+            g_.noalias() += c.phi.transpose() * (x_ - c.x);
+            if (diagonalInverse(J_))
+            {
+                // [A D; Φ_yᵀ Φ_bᵀ] δ = (F, g): δ_b = D⁻¹(F − A δ_y), (Φ_yᵀ − Φ_bᵀ D⁻¹A) δ_y = g − Φ_bᵀ D⁻¹F
+                const auto Py = c.phi.topRows(k_), Pb = c.phi.bottomRows(co);
+                W_.noalias() = dinv_.asDiagonal() * J_.leftCols(k_);
+                S_.noalias() = Py.transpose();
+                S_.noalias() -= Pb.transpose() * W_;
+                slu_.compute(S_);
+                if (slu_.isInvertible())
+                {
+                    F_ = F_.cwiseProduct(dinv_);  // D⁻¹F
+                    g_.noalias() -= Pb.transpose() * F_;
+                    dy_ = slu_.solve(g_);
+                    x_.head(k_) -= dy_;
+                    F_.noalias() -= W_ * dy_;
+                    x_.tail(co) -= F_;
+                    continue;
+                }
+            }
             A_.topRows(co) = J_;
             A_.bottomRows(k_) = c.phi.transpose();
             rhs_.head(co) = F_;
-            g_ = -s;
-            g_.noalias() += c.phi.transpose() * (x_ - c.x);
             rhs_.tail(k_) = g_;
             lu_.compute(A_);
             x_ -= lu_.solve(rhs_);

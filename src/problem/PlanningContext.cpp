@@ -12,6 +12,7 @@
 
 #include "cablenav/Errors.h"
 #include "cablenav/manifold/MotionCoordinateProjection.h"
+#include "cablenav/manifold/NavigationConstraint.h"
 #include "cablenav/manifold/NavigationValidityChecker.h"
 #include "cablenav/manifold/PoseSpaceMotionValidator.h"
 #include "cablenav/model/Pose.h"
@@ -238,6 +239,9 @@ namespace cablenav::problem
         p->setStrategy(spec.planner == "atlas-astar" ? planning::ContinuationPlanner::Strategy::AStar
                                                      : planning::ContinuationPlanner::Strategy::GreedyBestFirst);
         p->setPeriodicCoordinates(task_.motion().periodicCoordinates());
+        // the reduced formulation's Jacobian is [∂F/∂y | diag(K m)]: ψ and the tangent basis eliminate the barriers
+        p->setDiagonalAuxiliaryBlock(dynamic_cast<const manifold::ReducedNavigationConstraint *>(constraint_.get()) !=
+                                     nullptr);
         // g and h in the problem's metric: the task space's cost, on the poses of the motion coordinates
         const manifold::MotionMap motion = task_.motion();
         const model::PoseCost cost = task_.cost();

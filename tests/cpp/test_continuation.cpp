@@ -911,3 +911,49 @@ TEST(PaperMultiQuery, ARepeatedQueryDoesNotCheckTheMotionsBetweenChartCentresAga
                                      << betweenCentres[0] << " the first time; whole checks " << whole[0] << ", "
                                      << whole[1] << ")";
 }
+
+TEST(ContinuationBlockElimination, PsiThatEliminatesTheBarriersMakesTheChartsOfTheFullLU)
+{
+    // the reduced formulation's Jacobian is [∂F/∂y | diag(K m)]: ψ's Newton step eliminates the barrier block (a
+    // k × k system). It must make the same charts as the n × n LU, up to rounding. The search turns rounding into
+    // discrete choices sooner or later (keys that tie, vertices on a plane: chart 66 of the 3-D row, measured), so
+    // the charts are compared until the first that differs, which must come late, after equal charts
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    for (const std::string name : {"robot1_qs_qg", "robot2_q2_q3_sigma_free"})
+    {
+        std::vector<std::vector<Eigen::VectorXd>> centres;
+        for (const bool eliminate : {true, false})
+        {
+            problem::seedRandom(5);
+            problem::PlanningContext ctx(test::loadPaperProblem(name), "atlas-astar",
+                                         {{"precheck", "false"}, {"max_charts", "80"}});
+            auto p = std::dynamic_pointer_cast<ContinuationPlanner>(ctx.setup()->getPlanner());
+            ASSERT_NE(p, nullptr);
+            EXPECT_TRUE(p->diagonalAuxiliaryBlock()) << name << ": the reduced formulation's context declares it";
+            p->setDiagonalAuxiliaryBlock(eliminate);
+            problem::solve(ctx, 60);
+            std::vector<Eigen::VectorXd> xs;
+            for (std::size_t i = 0; i < p->chartCount(); ++i)
+                xs.push_back(p->chartInfo(i).centre);
+            centres.push_back(xs);
+        }
+        ASSERT_GE(std::min(centres[0].size(), centres[1].size()), 80u) << name;
+        std::size_t same = 0;
+        double worst = 0;
+        for (; same < 80; ++same)
+        {
+            const double d = (centres[0][same] - centres[1][same]).norm();
+            if (d > 1e-9)
+                break;
+            worst = std::max(worst, d);
+        }
+        RecordProperty(name + "_equal_charts", std::to_string(same));
+        RecordProperty(name + "_largest_difference", std::to_string(worst));
+        EXPECT_GE(same, 50u) << name << ": chart " << same << " differs";
+    }
+    // the full formulation's Jacobian has no such block
+    auto full = test::loadPaperProblem("robot1_qs_qg");
+    full.manifold = "full";
+    problem::PlanningContext ctx(full, "atlas-astar", {{"precheck", "false"}});
+    EXPECT_FALSE(ctx.continuation()->diagonalAuxiliaryBlock());
+}

@@ -145,6 +145,18 @@ namespace cablenav::planning
             return lazyConfirmation_;
         }
         void setPeriodicCoordinates(std::vector<int> coords);
+        /// \brief Declare the constraint's Jacobian to be [A | D] with D diagonal in its last n − k columns (the
+        /// reduced navigation constraint: one barrier variable per margin). ψ's Newton step then eliminates the
+        /// barrier block: a k × k system instead of the n × n LU. Where a Jacobian lacks that form (a tiny diagonal
+        /// entry, or a singular k × k system), the step takes the LU.
+        void setDiagonalAuxiliaryBlock(bool on)
+        {
+            diagonalAux_ = on;
+        }
+        bool diagonalAuxiliaryBlock() const
+        {
+            return diagonalAux_;
+        }
         void setCostFunction(CostFunction c)
         {
             cost_ = std::move(c);
@@ -321,5 +333,14 @@ namespace cablenav::planning
         mutable Eigen::MatrixXd Jc_, Q_;
         mutable Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
         Eigen::PartialPivLU<RowMatrix> lu_;
+        // J = [A | D] with D diagonal (setDiagonalAuxiliaryBlock): the block elimination's workspaces
+        bool diagonalAux_ = false;
+        using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 8>;
+        Eigen::VectorXd dinv_, dy_;
+        Eigen::MatrixXd W_;
+        Small S_;
+        Eigen::FullPivLU<Small> slu_;
+        /// D⁻¹ of a Jacobian of the form [A | D] (false: not of that form, or D nearly singular)
+        bool diagonalInverse(const Eigen::MatrixXd &J);
     };
 }  // namespace cablenav::planning
