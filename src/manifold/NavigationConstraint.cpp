@@ -139,11 +139,27 @@ namespace cablenav::manifold
         hi.segment(m, 24).setOnes();
     }
 
+    const model::HexapodData &ReducedNavigationConstraint::feasibilityAt(const Pose &q, bool derivatives) const
+    {
+        if (!(q.array() == dataPose_.array()).all())  // NaN never equals: the first call computes
+        {
+            model::computeFeasibility(*model_, q, data_);
+            dataPose_ = q;
+            dataDerivatives_ = false;
+        }
+        if (derivatives && !dataDerivatives_ && !data_.singular)
+        {
+            model::computeFeasibilityDerivatives(*model_, data_);
+            dataDerivatives_ = true;
+        }
+        return data_;
+    }
+
     void ReducedNavigationConstraint::function(const Eigen::Ref<const Eigen::VectorXd> &x,
                                                Eigen::Ref<Eigen::VectorXd> out) const
     {
         const unsigned int m = motion_.dimension();
-        model::computeFeasibility(*model_, pose(x), data_);
+        feasibilityAt(pose(x), false);
         if (data_.singular)
         {
             // far from M, finite: a projection that lands here fails instead of producing NaN
@@ -159,11 +175,9 @@ namespace cablenav::manifold
     {
         const unsigned int m = motion_.dimension();
         const auto y = x.head(m);
-        model::computeFeasibility(*model_, motion_.pose(y), data_);
         out.setZero();
-        if (data_.singular)
+        if (feasibilityAt(motion_.pose(y), true).singular)
             return;
-        model::computeFeasibilityDerivatives(*model_, data_);
         motion_.jacobian(y, Dy_q_);
         for (int k = 0; k < 24; ++k)
         {
@@ -176,7 +190,7 @@ namespace cablenav::manifold
     {
         const unsigned int m = motion_.dimension();
         const Pose q = motion_.pose(y);
-        model::computeFeasibility(*model_, q, data_);
+        feasibilityAt(q, false);
         if (!data_.feasible)
             throw InputError("cannot lift the pose onto the navigation manifold: " + liftFailure(q));
         x.head(m) = y;

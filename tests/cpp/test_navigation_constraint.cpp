@@ -127,6 +127,48 @@ TEST(ReducedConstraint, JacobianMatchesFiniteDifferencesOnAndOffTheManifold)
     }
 }
 
+TEST(ReducedConstraint, InterleavedEvaluationsEqualFreshOnes)
+{
+    // the constraint keeps the kinematics of the last pose it evaluated (ψ evaluates F and J at one point after
+    // the other): any order of F and J calls at repeated and new points gives a fresh constraint's values, bit
+    // for bit
+    std::mt19937 rng(21);
+    std::uniform_int_distribution<int> pick(0, 3);
+    for (const auto &c : cases())
+    {
+        ReducedNavigationConstraint con(c.pb.model, c.motion, problem::makeClearance(c.pb));
+        std::vector<Eigen::VectorXd> xs;
+        for (const auto &y : feasibleSamples(c, rng, 4, 0.2))
+        {
+            Eigen::VectorXd x(con.getAmbientDimension());
+            con.lift(y, x);
+            xs.push_back(x);
+            x.head(c.motion.dimension()) += Eigen::VectorXd::Constant(c.motion.dimension(), 0.05);
+            xs.push_back(x);  // off M, and a pose the lift did not see
+        }
+        const auto n = con.getAmbientDimension(), co = con.getCoDimension();
+        for (int t = 0; t < 200; ++t)
+        {
+            const Eigen::VectorXd &x = xs[(t * 7 + pick(rng)) % xs.size()];
+            ReducedNavigationConstraint fresh(c.pb.model, c.motion, problem::makeClearance(c.pb));
+            if (t % 2 == 0)
+            {
+                Eigen::VectorXd f(co), g(co);
+                con.function(x, f);
+                fresh.function(x, g);
+                ASSERT_TRUE(f == g) << c.name << " F at evaluation " << t;
+            }
+            else
+            {
+                Eigen::MatrixXd J(co, n), K(co, n);
+                con.jacobian(x, J);
+                fresh.jacobian(x, K);
+                ASSERT_TRUE(J == K) << c.name << " J at evaluation " << t;
+            }
+        }
+    }
+}
+
 TEST(ReducedConstraint, NearTheBorderJacobianStillMatchesAndHasFullRank)
 {
     // walk from qs towards qg (the straight segment leaves C) until the smallest tension margin is a few clearances

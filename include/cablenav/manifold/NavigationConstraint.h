@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -136,8 +137,14 @@ namespace cablenav::manifold
         void barrierBounds(Eigen::VectorXd &lo, Eigen::VectorXd &hi) const override;
 
     private:
+        /// data_ at pose q, with its derivatives if asked: computed again only for another pose (ψ's Newton and the
+        /// tangent basis evaluate F and J at the same point one after the other)
+        const model::HexapodData &feasibilityAt(const Pose &q, bool derivatives) const;
+
         // scratch (a constraint is used by one planner thread at a time, as in OMPL)
         mutable model::HexapodData data_;
+        mutable Pose dataPose_ = Pose::Constant(std::numeric_limits<double>::quiet_NaN());
+        mutable bool dataDerivatives_ = false;
         mutable Eigen::Matrix<double, 6, Eigen::Dynamic> Dy_q_;
     };
 
