@@ -398,7 +398,8 @@ namespace cablenav::planning
         return std::max(magic::minRadiusFraction * radius_, std::min(radius_, r));
     }
 
-    int ContinuationPlanner::addChart(const Eigen::VectorXd &x, double r, bool frontier, int parent)
+    int ContinuationPlanner::addChart(const Eigen::VectorXd &x, double r, bool frontier, int parent,
+                                      const Eigen::MatrixXd *basis)
     {
         auto ch = std::make_unique<Chart>();
         ch->x = x;
@@ -407,8 +408,12 @@ namespace cablenav::planning
         ch->frontier = frontier;
         if (!frontier)
         {
-            if (tangentBasis(x, ch->phi))
+            if (basis != nullptr || tangentBasis(x, ch->phi))
+            {
+                if (basis != nullptr)
+                    ch->phi = *basis;
                 ch->P = std::make_unique<Polytope>(k_, magic::boxFactor * ch->r);
+            }
             else
             {
                 // a valid centre without a tangent space: kept as a frontier, and no proof may rest on it
@@ -594,10 +599,14 @@ namespace cablenav::planning
             }
             return true;
         }
+        // the α test computed the child's tangent basis at x_; it is the chart's unless wrapping moves x_ (then the
+        // basis is computed again at the wrapped point, which rounds differently)
+        d_ = x_;
         wrap(x_);
+        const bool sameBasis = d_ == x_;
         // a valid centre is part of the manifold: an interior chart, whatever the motion from the parent does
         const Eigen::VectorXd x = x_;
-        child = addChart(x, childRadius(c.r, deviation, angle), !stateValid(x), i);
+        child = addChart(x, childRadius(c.r, deviation, angle), !stateValid(x), i, sameBasis ? &basis_ : nullptr);
         // charts_ may have reallocated: re-fetch
         Chart &cc = *charts_[i];
         if (cc.P->isVertex(v) && !cc.P->isUsed(v) && cc.P->vertex(v).norm() > cc.r)

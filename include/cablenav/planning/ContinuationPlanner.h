@@ -243,7 +243,9 @@ namespace cablenav::planning
         struct Chart;
         struct Search;
 
-        int addChart(const Eigen::VectorXd &x, double r, bool frontier, int parent = -1);
+        /// \p basis: the tangent basis at x if already computed (else computed here)
+        int addChart(const Eigen::VectorXd &x, double r, bool frontier, int parent = -1,
+                     const Eigen::MatrixXd *basis = nullptr);
         double childRadius(double step, double deviation, double angle) const;
         void reclipAfterShrink(Chart &c);
         void clipTowards(Chart &c, const Eigen::VectorXd &d, bool reversed, double rOther, int id);
