@@ -121,3 +121,40 @@ def test_ctrl_c_saves_the_finished_runs_and_exits_130(tmp_path, runner):
     r = subprocess.run(command(runner, cfg, "--resume"), capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert log_runs(pointwise)["counts"] == {"rrtconnect:pointwise": RUNS}
+
+
+@pytest.mark.parametrize("runner", RUNNERS)
+def test_a_run_that_overruns_is_recorded_and_resume_goes_on(tmp_path, runner):
+    # an overrun limit of a microsecond: the watchdog abandons the first run whose planner (with OMPL's harness
+    # after it) is still going a microsecond past the 0.25 s limit, records it as "Overrun" and ends the process
+    # with exit status 3; --resume with the default limit then runs the rest
+    cfg = write_config(tmp_path)
+    log = tmp_path / "logs" / "robot1_nopath_pointwise.log"
+    first = subprocess.run(
+        command(runner, cfg, "--overrun-limit", "0.000001"), cwd=tmp_path, capture_output=True, text=True, timeout=300
+    )
+    assert first.returncode == 3, first.stderr
+    last = first.stderr.strip().splitlines()[-1]
+    assert "still running" in last and "Overrun" in last and "--resume" in last, first.stderr
+    text = log.read_text()
+    assert text.count("Overrun") == 1, text[-2000:]
+    before = log_runs(log)["counts"]
+    assert before.get("rrtconnect:pointwise", 0) >= 1
+    again = subprocess.run(command(runner, cfg, "--resume"), cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert again.returncode == 0, again.stderr
+    after = log_runs(log)["counts"]
+    assert after["rrtconnect:pointwise"] == RUNS, after  # the abandoned run counts as one of the RUNS
+    assert log.read_text().count("Overrun") == 1
+
+
+@pytest.mark.parametrize("runner", RUNNERS)
+def test_a_bad_overrun_limit_is_one_line(tmp_path, runner):
+    cfg = write_config(tmp_path)
+    r = subprocess.run(command(runner, cfg, "--overrun-limit", "-1"), cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode == 2, r.stderr
+    assert "--overrun-limit" in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    bad = tmp_path / "bad.cfg"
+    bad.write_text(cfg.read_text().replace("[planner]", "overrun_limit = soon\n[planner]"))
+    r = subprocess.run(command(runner, bad), cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode == 2, r.stderr
+    assert "overrun_limit" in r.stderr and "bad.cfg" in r.stderr, r.stderr
