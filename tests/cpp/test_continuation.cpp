@@ -727,41 +727,50 @@ TEST(PaperClearance, InfeasibleOnlyBecauseOfTheClearance)
 
 namespace
 {
-    /// a staged validator whose screen passes every motion to a valid state (the weakest screen the contract
-    /// allows: screen false ⇒ whole check false); its whole check is the context's own validator
-    class OptimisticScreen : public manifold::StagedMotionValidator
+    /// the context's own staged validator, recording the motions it whole-checks; with \p optimistic its screen
+    /// passes every motion to a valid state (the weakest screen the contract allows: screen false ⇒ whole check
+    /// false), else it is the context's screen
+    class RecordingValidator : public manifold::StagedMotionValidator
     {
     public:
-        OptimisticScreen(const ompl::base::SpaceInformationPtr &si, ompl::base::MotionValidatorPtr real)
+        RecordingValidator(const ompl::base::SpaceInformationPtr &si, ompl::base::MotionValidatorPtr real,
+                           bool optimistic)
           : manifold::StagedMotionValidator(si), real_(std::move(real)),
-            staged_(dynamic_cast<const manifold::StagedMotionValidator *>(real_.get()))
+            staged_(dynamic_cast<const manifold::StagedMotionValidator *>(real_.get())), optimistic_(optimistic)
         {
         }
         bool checkMotion(const ompl::base::State *a, const ompl::base::State *b) const override
         {
-            ++whole;
+            record(a, b);
             return real_->checkMotion(a, b);
         }
         bool checkMotion(const ompl::base::State *a, const ompl::base::State *b,
                          std::pair<ompl::base::State *, double> &last) const override
         {
-            ++whole;
+            record(a, b);
             return real_->checkMotion(a, b, last);
         }
-        bool screenMotion(const ompl::base::State *, const ompl::base::State *b) const override
+        bool screenMotion(const ompl::base::State *a, const ompl::base::State *b) const override
         {
-            return si_->isValid(b);
+            return optimistic_ ? si_->isValid(b) : staged_->screenMotion(a, b);
         }
         Verdict checkVerdict(const ompl::base::State *a, const ompl::base::State *b) const override
         {
-            ++whole;
+            record(a, b);
             return staged_->checkVerdict(a, b);
         }
-        mutable std::size_t whole = 0;
+        /// the whole-checked motions (start and end states)
+        mutable std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> motions;
 
     private:
+        void record(const ompl::base::State *a, const ompl::base::State *b) const
+        {
+            motions.emplace_back(*a->as<ob::ConstrainedStateSpace::StateType>(),
+                                 *b->as<ob::ConstrainedStateSpace::StateType>());
+        }
         ompl::base::MotionValidatorPtr real_;
         const manifold::StagedMotionValidator *staged_;
+        bool optimistic_;
     };
 
     struct LazyRun
@@ -780,7 +789,7 @@ namespace
         const auto si = ctx.spaceInformation();
         const auto real = si->getMotionValidator();
         EXPECT_NE(dynamic_cast<const manifold::StagedMotionValidator *>(real.get()), nullptr);
-        si->setMotionValidator(std::make_shared<OptimisticScreen>(si, real));
+        si->setMotionValidator(std::make_shared<RecordingValidator>(si, real, true));
         LazyRun run;
         run.result = problem::solve(ctx, 300.0);
         run.confirmations = ctx.continuation()->edgeConfirmations();
@@ -816,50 +825,6 @@ TEST(ContinuationLazyConfirmation, PathsAreMadeOfWholeCheckedMotionsWhateverTheS
         }
 }
 
-namespace
-{
-    /// the context's own staged validator, recording the motions it whole-checks (screens pass through)
-    class CountingValidator : public manifold::StagedMotionValidator
-    {
-    public:
-        CountingValidator(const ompl::base::SpaceInformationPtr &si, ompl::base::MotionValidatorPtr real)
-          : manifold::StagedMotionValidator(si), real_(std::move(real)),
-            staged_(dynamic_cast<const manifold::StagedMotionValidator *>(real_.get()))
-        {
-        }
-        bool checkMotion(const ompl::base::State *a, const ompl::base::State *b) const override
-        {
-            record(a, b);
-            return real_->checkMotion(a, b);
-        }
-        bool checkMotion(const ompl::base::State *a, const ompl::base::State *b,
-                         std::pair<ompl::base::State *, double> &last) const override
-        {
-            record(a, b);
-            return real_->checkMotion(a, b, last);
-        }
-        bool screenMotion(const ompl::base::State *a, const ompl::base::State *b) const override
-        {
-            return staged_->screenMotion(a, b);
-        }
-        Verdict checkVerdict(const ompl::base::State *a, const ompl::base::State *b) const override
-        {
-            record(a, b);
-            return staged_->checkVerdict(a, b);
-        }
-        mutable std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> motions;
-
-    private:
-        void record(const ompl::base::State *a, const ompl::base::State *b) const
-        {
-            motions.emplace_back(*a->as<ob::ConstrainedStateSpace::StateType>(),
-                                 *b->as<ob::ConstrainedStateSpace::StateType>());
-        }
-        ompl::base::MotionValidatorPtr real_;
-        const manifold::StagedMotionValidator *staged_;
-    };
-}  // namespace
-
 TEST(PaperMultiQuery, ARepeatedQueryDoesNotCheckTheMotionsBetweenChartCentresAgain)
 {
     // smoothing's checks between two chart centres are kept with the atlas (the centres never move): the same
@@ -869,7 +834,7 @@ TEST(PaperMultiQuery, ARepeatedQueryDoesNotCheckTheMotionsBetweenChartCentresAga
     const auto pb = test::loadPaperProblem("robot1_qs_qg");
     problem::PlanningContext ctx(pb, "atlas-astar", {{"precheck", "false"}});
     const auto si = ctx.spaceInformation();
-    auto counting = std::make_shared<CountingValidator>(si, si->getMotionValidator());
+    auto counting = std::make_shared<RecordingValidator>(si, si->getMotionValidator(), false);
     si->setMotionValidator(counting);
     ASSERT_TRUE(problem::solve(ctx, 120).verified);
 
