@@ -145,6 +145,12 @@ def test_a_run_that_overruns_is_recorded_and_resume_goes_on(tmp_path, runner):
     after = log_runs(log)["counts"]
     assert after["rrtconnect:pointwise"] == RUNS, after  # the abandoned run counts as one of the RUNS
     assert log.read_text().count("Overrun") == 1
+    # the report counts it as a failed run and names it
+    db = tmp_path / "overrun.db"
+    report.make_database([log], db)
+    rep = report.report(db, tmp_path / "report")
+    md = next(Path(f) for f in rep.files if str(f).endswith(".md")).read_text()
+    assert "abandoned by the benchmark's watchdog" in md and "`rrtconnect:pointwise` (1)" in md, md
 
 
 @pytest.mark.parametrize("runner", RUNNERS)

@@ -470,7 +470,8 @@ def summarize_planner(runs: Sequence[Run]) -> Dict[str, Any]:
     """The table row of one planner on one problem.
 
     solved = exact solutions; verified = solved and accepted by the path verifier; false_paths = solved and
-    rejected; infeasible = proofs that no path exists. Times over all runs; the pose path length over the
+    rejected; infeasible = proofs that no path exists; overran = runs the watchdog abandoned (planner status
+    "Overrun": still in the planner past the time limit and the overrun limit). Times over all runs; the pose path length over the
     verified paths; the min margin over all exact solutions (negative: the path leaves the feasible set)."""
     n = len(runs)
     solved = sum(r.exact for r in runs)
@@ -478,6 +479,7 @@ def summarize_planner(runs: Sequence[Run]) -> Dict[str, Any]:
     verified = sum(bool(r.verified) for r in runs)
     false_paths = sum(r.exact and r.verified is False for r in runs)
     infeasible = sum(r.infeasible for r in runs)
+    overran = sum(r.status == "Overrun" for r in runs)  # abandoned by the benchmark's watchdog
     times = [r.time for r in runs if r.time is not None]
     return {
         "runs": n,
@@ -489,6 +491,7 @@ def summarize_planner(runs: Sequence[Run]) -> Dict[str, Any]:
         "false_paths": false_paths,
         "infeasible": infeasible,
         "infeasible_pct": _pct(infeasible, n),
+        "overran": overran,
         "failed": sum(r.outcome == "failed" for r in runs),
         "median_time": _median(times),
         "max_time": max(times) if times else None,

@@ -307,6 +307,13 @@ def report(
         if falses:
             md.append("False paths (solved, rejected by the verifier): " + ", ".join(falses) + ".")
             md.append("")
+        overran = [f"`{p}` ({row['overran']})" for p, row in rows.items() if row.get("overran")]
+        if overran:
+            md.append(
+                "Runs that overran their time limit and were abandoned by the benchmark's watchdog (failed runs, "
+                "their time is when they were abandoned): " + ", ".join(overran) + "."
+            )
+            md.append("")
         md.append(" ".join(f"![{name} {kind}]({os.path.basename(path)})" for kind, path in pngs.items()))
         md.append("")
 
