@@ -176,12 +176,23 @@ namespace cablenav::manifold
         const unsigned int m = motion_.dimension();
         const auto y = x.head(m);
         out.setZero();
-        if (feasibilityAt(motion_.pose(y), true).singular)
+        // up to 2 motion coordinates: the margins' directional derivatives along the columns of ∂q/∂y (one
+        // directional evaluation each); more: the full ∂μ/∂q (6 of them) times ∂q/∂y
+        const bool directional = m <= 2;
+        if (feasibilityAt(motion_.pose(y), !directional).singular)
             return;
         motion_.jacobian(y, Dy_q_);
+        if (directional)
+            for (unsigned int j = 0; j < m; ++j)
+            {
+                model::computeMarginRate(*model_, data_, Dy_q_.col(j), rate_);
+                for (int k = 0; k < 24; ++k)
+                    out(k, j) = K_[k] * x[m + k] * rate_[k];
+            }
         for (int k = 0; k < 24; ++k)
         {
-            out.block(k, 0, 1, m).noalias() = (K_[k] * x[m + k]) * data_.Dq_margins.row(k) * Dy_q_;
+            if (!directional)
+                out.block(k, 0, 1, m).noalias() = (K_[k] * x[m + k]) * data_.Dq_margins.row(k) * Dy_q_;
             out(k, m + k) = K_[k] * data_.margins[k];
         }
     }

@@ -146,6 +146,7 @@ namespace cablenav::manifold
         mutable Pose dataPose_ = Pose::Constant(std::numeric_limits<double>::quiet_NaN());
         mutable bool dataDerivatives_ = false;
         mutable Eigen::Matrix<double, 6, Eigen::Dynamic> Dy_q_;
+        mutable Margins rate_;
     };
 
     /// \brief Build the formulation by name ("reduced" or "full"; "" gives the default, reduced).
