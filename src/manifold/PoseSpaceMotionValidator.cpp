@@ -50,6 +50,11 @@ namespace cablenav::manifold
         return si_->isValid(s2) && check(coordinates_(s1), coordinates_(s2), true).valid;
     }
 
+    bool PoseSpaceMotionValidator::screenMotionBetweenValid(const ob::State *s1, const ob::State *s2) const
+    {
+        return check(coordinates_(s1), coordinates_(s2), true).valid;
+    }
+
     StagedMotionValidator::Verdict PoseSpaceMotionValidator::checkVerdict(const ob::State *s1,
                                                                           const ob::State *s2) const
     {

@@ -497,8 +497,15 @@ namespace cablenav::planning
         if (e.state == uncheckedEdge)
         {
             ++edgeChecks_;
-            const bool ok = staged_ ? screenValid(charts_[c]->x, charts_[e.id]->x)
-                                    : motionValid(charts_[c]->x, charts_[e.id]->x);
+            // both centres are valid (a frontier end is never an edge): the screen need not check its end again
+            bool ok;
+            if (staged_)
+            {
+                loadMotion(charts_[c]->x, charts_[e.id]->x);
+                ok = staged_->screenMotionBetweenValid(stateA_, stateB_);
+            }
+            else
+                ok = motionValid(charts_[c]->x, charts_[e.id]->x);
             setEdgeState(c, slot, ok ? (staged_ ? screenedEdge : validEdge) : invalidEdge);
             if (ok)
                 edgeCost(c, slot);  // graph edges always carry their cost (shortestPath)

@@ -922,3 +922,41 @@ TEST(ContinuationBlockElimination, PsiThatEliminatesTheBarriersMakesTheChartsOfT
     problem::PlanningContext ctx(full, "atlas-astar", {{"precheck", "false"}});
     EXPECT_FALSE(ctx.continuation()->diagonalAuxiliaryBlock());
 }
+
+TEST(ContinuationEdges, TheScreenBetweenValidCentresAnswersAsTheScreen)
+{
+    // graph edges join valid chart centres, so the planner screens them without checking the end state again
+    // (StagedMotionValidator::screenMotionBetweenValid): for valid states it must answer as screenMotion does
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    problem::seedRandom(2);
+    problem::PlanningContext ctx(test::loadPaperProblem("robot1_qs_qg"), "atlas-astar",
+                                 {{"precheck", "false"}, {"max_charts", "300"}});
+    problem::solve(ctx, 60);
+    const auto *p = ctx.continuation();
+    const auto si = ctx.spaceInformation();
+    const auto *staged = dynamic_cast<const manifold::StagedMotionValidator *>(si->getMotionValidator().get());
+    ASSERT_NE(staged, nullptr);
+    std::vector<ob::State *> valid;
+    for (std::size_t i = 0; i < p->chartCount() && valid.size() < 60; i += 5)
+    {
+        ob::State *s = si->allocState();
+        s->as<ob::ConstrainedStateSpace::StateType>()->copy(p->chartInfo(i).centre);
+        if (si->isValid(s))
+            valid.push_back(s);
+        else
+            si->freeState(s);
+    }
+    ASSERT_GE(valid.size(), 40u);
+    std::size_t pass = 0, fail = 0;
+    for (std::size_t a = 0; a < valid.size(); ++a)
+        for (std::size_t b = a + 1; b < valid.size(); b += 3)
+        {
+            const bool screen = staged->screenMotion(valid[a], valid[b]);
+            EXPECT_EQ(staged->screenMotionBetweenValid(valid[a], valid[b]), screen) << a << " -> " << b;
+            (screen ? pass : fail) += 1;
+        }
+    EXPECT_GT(pass, 0u);
+    EXPECT_GT(fail, 0u) << "every pair passed the screen: the test is void";
+    for (auto *s : valid)
+        si->freeState(s);
+}

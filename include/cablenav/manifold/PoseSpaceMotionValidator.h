@@ -23,6 +23,7 @@ namespace cablenav::manifold
         bool checkMotion(const ompl::base::State *s1, const ompl::base::State *s2,
                          std::pair<ompl::base::State *, double> &lastValid) const override;
         bool screenMotion(const ompl::base::State *s1, const ompl::base::State *s2) const override;
+        bool screenMotionBetweenValid(const ompl::base::State *s1, const ompl::base::State *s2) const override;
         Verdict checkVerdict(const ompl::base::State *s1, const ompl::base::State *s2) const override;
 
         /// \brief Geometry: a valid motion is then also proven collision-free by conservative advancement

@@ -23,6 +23,13 @@ namespace cablenav::manifold
         /// \brief The first stage alone: false only if checkMotion(s1, s2) is false too (same samples).
         virtual bool screenMotion(const ompl::base::State *s1, const ompl::base::State *s2) const = 0;
 
+        /// \brief screenMotion for two states the caller knows to be valid (si->isValid true for both, as the
+        /// continuation planner knows of its chart centres): the end state is not checked again.
+        virtual bool screenMotionBetweenValid(const ompl::base::State *s1, const ompl::base::State *s2) const
+        {
+            return screenMotion(s1, s2);
+        }
+
         /// \brief The whole check, with its verdict; checkMotion(s1, s2) == (checkVerdict(s1, s2) == Valid).
         virtual Verdict checkVerdict(const ompl::base::State *s1, const ompl::base::State *s2) const = 0;
     };
