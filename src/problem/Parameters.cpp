@@ -11,6 +11,7 @@
 #include <ompl/util/Console.h>
 
 #include "cablenav/Errors.h"
+#include "cablenav/manifold/NavigationConstraint.h"
 #include "cablenav/manifold/PoseMotionChecker.h"
 #include "cablenav/planning/ContinuationPlanner.h"
 
@@ -62,6 +63,10 @@ namespace cablenav::problem
                   "opposite signs of det J (cablenav bench: off unless asked)"}},
                 {{"space", "motion_bounded_steps", T::Boolean, "true", "true, false",
                   "walk every accepted motion with steps a derivative enclosure proves (false: samples alone)"}},
+                {{"space", "projection_tolerance", T::Number, num(manifold::magic::projectionTolerance), "(0, 0.001]",
+                  "Newton tolerance of a projection onto the manifold (norm of the scaled equations' residual): the "
+                  "continuation planner's charts and OMPL's projections"},
+                 Scope::Constrained},
                 {{"space", "delta", T::Number, num(ompl::magic::CONSTRAINED_STATE_SPACE_DELTA), "[1e-06, inf)",
                   "OMPL: step of the discrete geodesic on the manifold (>= 1e-6 keeps a geodesic bounded)"},
                  Scope::Constrained},

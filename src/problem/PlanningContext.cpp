@@ -131,6 +131,7 @@ namespace cablenav::problem
         if (!constrained())
             return;
         auto css = space_->as<ob::ConstrainedStateSpace>();
+        number("projection_tolerance", [&](double v) { constraint_->setTolerance(v); });
         number("delta", [&](double v) { css->setDelta(v); });
         number("lambda", [&](double v) { css->setLambda(v); });
         if (!hasAtlas(spec_.space))
