@@ -95,6 +95,19 @@ TEST(Parameters, ContinuationEpsilonAndAlphaChangeTheAtlas)
     EXPECT_DOUBLE_EQ(std::stod(v), 0.002);
 }
 
+TEST(Parameters, ProjectionToleranceReachesTheConstraint)
+{
+    const auto pb = test::loadPaperProblem("robot1_qs1_qg");
+    PlanningContext defaults(pb, "atlas-astar", {});
+    EXPECT_DOUBLE_EQ(defaults.constraint()->getTolerance(), 1e-8);
+    for (const std::string spec : {"atlas-astar", "rrtconnect:projected"})
+    {
+        PlanningContext ctx(pb, spec, {{"space.projection_tolerance", "5e-9"}});
+        EXPECT_DOUBLE_EQ(ctx.constraint()->getTolerance(), 5e-9) << spec;
+    }
+    EXPECT_THROW(PlanningContext(pb, "atlas-astar", {{"projection_tolerance", "0"}}), InputError);
+}
+
 TEST(Parameters, ContinuationDeclarationsMatchThePlanner)
 {
     const auto pb = test::loadPaperProblem("robot1_qs1_qg");
