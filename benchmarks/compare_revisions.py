@@ -4,6 +4,10 @@
     benchmarks/compare_revisions.py [--base REV] [--head REV] [--runs N] [--time-limit S]
                                     [--case PROBLEM.cfg:PLANNER[:NAME=VALUE,...]] ...
 
+A case's NAME=VALUE sets a planner parameter, space.NAME=VALUE a space parameter: chart counts are chaotic
+(docs/decisions.md), so a chart-count comparison takes several cases that differ only in
+space.projection_tolerance (1e-8, 5e-9, 2e-9, ...; both revisions must have that parameter, 60a2740 on).
+
 Builds each revision (default base: the merge base of HEAD and main; default head: this work tree as it is, with
 uncommitted changes) in Release with ccache -- a revision in a temporary `git worktree` under
 /tmp/cablenav-compare/REV, the work tree in its own build/release -- and runs every case with both builds'
@@ -105,11 +109,18 @@ def parse_case(text):
 
 
 def config_text(case, time_limit, extra):
+    # NAME=VALUE: a parameter of the planner; space.NAME=VALUE: of the space (its [space] section), e.g.
+    # space.projection_tolerance=5e-9 for one draw of the chart-count spread (docs/decisions.md)
     params = dict(case["params"])
     params.update(extra)
+    space = {k[len("space."):]: v for k, v in params.items() if k.startswith("space.")}
+    planner = {k: v for k, v in params.items() if not k.startswith("space.")}
     lines = ["[benchmark]", "problem = " + case["problem"], "time_limit = %g" % time_limit, "mem_limit = 16384",
-             "run_count = 1", "output = " + tempfile.gettempdir(), "", "[planner]", case["planner"] + " ="]
-    lines += ["%s.%s = %s" % (case["planner"], k, v) for k, v in params.items()]
+             "run_count = 1", "output = " + tempfile.gettempdir(), ""]
+    if space:
+        lines += ["[space]"] + ["%s = %s" % kv for kv in space.items()] + [""]
+    lines += ["[planner]", case["planner"] + " ="]
+    lines += ["%s.%s = %s" % (case["planner"], k, v) for k, v in planner.items()]
     return "\n".join(lines) + "\n"
 
 
