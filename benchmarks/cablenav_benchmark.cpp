@@ -32,31 +32,23 @@ int main(int argc, char **argv)
             resume = true;
         else if (a == "--precheck" && i + 1 < argc && (std::string(argv[i + 1]) == "on" || std::string(argv[i + 1]) == "off"))
             precheck = std::string(argv[++i]) == "on";
-        else if (a == "--overrun-limit" && i + 1 < argc)
-        {
-            const std::string v = argv[++i];
-            char *end = nullptr;
-            overrunLimit = std::strtod(v.c_str(), &end);
-            if (v.empty() || *end != '\0' || !(overrunLimit >= 0) || overrunLimit > 1e6)
-            {
-                std::cerr << "cablenav_benchmark: error: --overrun-limit: expected seconds in [0, 1e6] (0: no "
-                             "watchdog), got \"" << v << "\"\n";
-                return 2;
-            }
-        }
-        else if ((a == "--time-limit" || a == "--run-count") && i + 1 < argc)
+        else if ((a == "--time-limit" || a == "--run-count" || a == "--overrun-limit") && i + 1 < argc)
         {
             const std::string v = argv[++i];
             char *end = nullptr;
             const double x = std::strtod(v.c_str(), &end);
-            const bool count = a == "--run-count";
-            if (v.empty() || *end != '\0' || !(x > 0) || x > 1e6 || (count && x != static_cast<long>(x)))
+            const bool count = a == "--run-count", overrun = a == "--overrun-limit";
+            const bool inRange = overrun ? x >= 0 : x > 0;  // an overrun limit of 0 turns the watchdog off
+            if (v.empty() || *end != '\0' || !inRange || x > 1e6 || (count && x != static_cast<long>(x)))
             {
-                std::cerr << "cablenav_benchmark: error: " << a << ": expected a positive "
-                          << (count ? "integer" : "number of seconds") << " (at most 1e6), got \"" << v << "\"\n";
+                std::cerr << "cablenav_benchmark: error: " << a << ": expected "
+                          << (overrun ? std::string("seconds in [0, 1e6] (0: no watchdog)")
+                                      : std::string("a positive ") + (count ? "integer" : "number of seconds") +
+                                            " (at most 1e6)")
+                          << ", got \"" << v << "\"\n";
                 return 2;
             }
-            (count ? runCount : timeLimit) = x;
+            (count ? runCount : overrun ? overrunLimit : timeLimit) = x;
         }
         else if (a == "-h" || a == "--help")
         {

@@ -189,12 +189,11 @@ namespace cablenav::manifold
                 for (int k = 0; k < 24; ++k)
                     out(k, j) = K_[k] * x[m + k] * rate_[k];
             }
-        for (int k = 0; k < 24; ++k)
-        {
-            if (!directional)
+        else
+            for (int k = 0; k < 24; ++k)
                 out.block(k, 0, 1, m).noalias() = (K_[k] * x[m + k]) * data_.Dq_margins.row(k) * Dy_q_;
+        for (int k = 0; k < 24; ++k)
             out(k, m + k) = K_[k] * data_.margins[k];
-        }
     }
 
     void ReducedNavigationConstraint::lift(const Eigen::Ref<const Eigen::VectorXd> &y, Eigen::Ref<Eigen::VectorXd> x) const

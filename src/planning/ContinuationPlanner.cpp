@@ -794,8 +794,6 @@ namespace cablenav::planning
         const auto [it, added] = memo.try_emplace(lo << 32 | hi, false);
         if (added)
             it->second = check();
-        else
-            ++shortcutReuses_;
         return it->second;
     }
 

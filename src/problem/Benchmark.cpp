@@ -252,15 +252,16 @@ namespace cablenav::problem
         // one the run started from) is what it adds that run to
         std::mutex saveMutex;
         BenchmarkLog lastSaved;
-        std::string currentFile, currentPlanner, currentRow;
+        std::string currentFile, currentSpec, currentRow;
         RunWatchdog watchdog([&](double elapsed) {
             std::lock_guard<std::mutex> lock(saveMutex);
             BenchmarkLog merged = lastSaved;
-            merged.addRun(currentPlanner, {{"time REAL", std::to_string(elapsed)},
-                                           {"solved BOOLEAN", "0"},
-                                           {"verified BOOLEAN", "0"},
-                                           {"planner status STRING", "Overrun"},
-                                           {"overrun BOOLEAN", "1"}});
+            // "geometric_SPEC": ompl::tools::Benchmark's planner name
+            merged.addRun("geometric_" + currentSpec, {{"time REAL", std::to_string(elapsed)},
+                                                       {"solved BOOLEAN", "0"},
+                                                       {"verified BOOLEAN", "0"},
+                                                       {"planner status STRING", "Overrun"},
+                                                       {"overrun BOOLEAN", "1"}});
             merged.setVersionLine(versionLine);
             merged.setRunsPerPlanner(request.runCount);
             merged.save(currentFile);
@@ -269,7 +270,7 @@ namespace cablenav::problem
                          "overrun limit %g s): the run is abandoned and recorded as a failed run (planner status "
                          "\"Overrun\") in %s; the process ends with exit status %d, run again with --resume to go "
                          "on\n",
-                         currentPlanner.substr(currentPlanner.find('_') + 1).c_str(), currentRow.c_str(), elapsed, request.timeLimit, request.overrunLimit,
+                         currentSpec.c_str(), currentRow.c_str(), elapsed, request.timeLimit, request.overrunLimit,
                          currentFile.c_str(), runOverrunExitStatus);
             std::fflush(stderr);
             std::fflush(stdout);
@@ -369,7 +370,7 @@ namespace cablenav::problem
                     {
                         std::lock_guard<std::mutex> lock(saveMutex);
                         currentFile = file;
-                        currentPlanner = "geometric_" + planner->getName();  // ompl::tools::Benchmark's name
+                        currentSpec = planner->getName();
                         currentRow = config.name;
                     }
                     watchdog.arm(request.overrunLimit > 0 ? request.timeLimit + request.overrunLimit : 0.0);

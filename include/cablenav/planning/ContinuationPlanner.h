@@ -312,7 +312,6 @@ namespace cablenav::planning
         /// answers of smoothing's screens and whole checks between chart centres, by the unordered pair of charts
         /// (a segment's verdict does not depend on the direction it is checked in)
         std::unordered_map<std::uint64_t, bool> shortcutScreens_, shortcutChecks_;
-        std::size_t shortcutReuses_ = 0;
         bool lazyConfirmation_ = true;
         const manifold::StagedMotionValidator *staged_ = nullptr;
 
