@@ -684,7 +684,43 @@ namespace cablenav::planning
         }
         // |d - Φ s|² = |d|² - |s|² (Φ orthonormal)
         tangent = std::sqrt(std::max(0.0, dn * dn - ss));
-        return std::sqrt(ss) <= c.r && tangent <= epsilon_;
+        if (std::sqrt(ss) > c.r)
+            return false;
+        if (tangent <= epsilon_)
+            return true;
+        // farther from the tangent plane than ε (a chart on a curved piece keeps its radius when its children were
+        // made where the manifold curves less): x is the chart's point ψ(s) if ψ's Newton from x_c + Φ s reaches it
+        return chartPointIs(c, dw_, x);
+    }
+
+    bool ContinuationPlanner::chartPointIs(const Chart &c, const Eigen::VectorXd &d, const Eigen::VectorXd &x) const
+    {
+        // Newton on [F(y); Φᵀ(y - x_c) - s] = 0 with s = Φᵀ d, from x_c + Φ s (rare: no workspaces of the search)
+        const auto &con = atlas_->getConstraint();
+        const unsigned int co = n_ - k_;
+        const Eigen::VectorXd s = c.phi.transpose() * d;
+        Eigen::VectorXd y = c.x + c.phi * s, F(co), rhs(n_);
+        Eigen::MatrixXd J(co, n_);
+        RowMatrix A(n_, n_);
+        Eigen::PartialPivLU<RowMatrix> lu;
+        for (unsigned int it = 0; it <= con->getMaxIterations() && y.allFinite(); ++it)
+        {
+            con->function(y, F);
+            if (F.norm() <= con->getTolerance())
+            {
+                // x and y both solve F = 0 to the tolerance and differ only normal to the tangent plane
+                differenceInto(x, y, distWork_);
+                return distWork_.norm() <= std::max(1e-6 * (1 + x.norm()), 100 * con->getTolerance());
+            }
+            con->jacobian(y, J);
+            A.topRows(co) = J;
+            A.bottomRows(k_) = c.phi.transpose();
+            rhs.head(co) = F;
+            rhs.tail(k_) = c.phi.transpose() * (y - c.x) - s;
+            lu.compute(A);
+            y -= lu.solve(rhs);
+        }
+        return false;
     }
 
     int ContinuationPlanner::findChart(const Eigen::VectorXd &xin) const

@@ -381,6 +381,29 @@ TEST(ContinuationTextbook, AStarPathOnTheSphereIsNearTheGreatCircle)
     EXPECT_LE(len, gc + 3 * r);
 }
 
+TEST(ContinuationTextbook, APointOfTheChartFartherThanEpsilonFromItsTangentPlaneIsInTheChart)
+{
+    // On the unit sphere with r = 0.25, the manifold leaves the start chart's tangent plane by 1 - cos 0.24 ≈ 0.029
+    // > ε = 0.02 inside the chart's ball. Such a point is still the chart's (ψ of its tangent coordinates): a query
+    // there must find the chart, or a goal there would be missed and "no path" claimed over a covered region. A
+    // point off the manifold at the same tangent coordinates, farther than ε from the tangent plane, is in no chart.
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    const Eigen::Vector3d start(1, 0, 0), goal(0, 1, 0);
+    auto t = makeTextbook(std::make_shared<SphereConstraint>(3), start, goal, 0.25);
+    t.planner->setMaxCharts(1);  // the start chart alone
+    t.ss->solve(ob::timedPlannerTerminationCondition(10.0));
+    ASSERT_EQ(t.planner->chartCount(), 1u);
+    ASSERT_EQ(t.planner->chartInfo(0).radius, 0.25);
+    for (const double a : {0.1, 0.2, 0.24})
+    {
+        const Eigen::Vector3d onSphere(std::cos(a), 0, std::sin(a)), offSphere(1.08 * std::cos(a), 0, 1.08 * std::sin(a));
+        EXPECT_EQ(t.planner->findChart(onSphere), 0) << "angle " << a;
+        EXPECT_EQ(t.planner->findChart(offSphere), -1) << "angle " << a;
+    }
+    // beyond the ball: not the chart's
+    EXPECT_EQ(t.planner->findChart(Eigen::Vector3d(std::cos(0.3), 0, std::sin(0.3))), -1);
+}
+
 TEST(ContinuationTextbook, RefusesOtherSpaces)
 {
     auto rv = std::make_shared<ob::RealVectorStateSpace>(2);

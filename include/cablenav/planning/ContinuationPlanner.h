@@ -266,7 +266,10 @@ namespace cablenav::planning
         double distance(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
         void differenceInto(const Eigen::VectorXd &a, const Eigen::VectorXd &b, Eigen::VectorXd &d) const;
         void wrap(Eigen::VectorXd &x) const;
+        /// x lies in chart c: within its ball in tangent coordinates, and the chart's point there (ψ) is x
         bool inChart(int c, const Eigen::VectorXd &x) const;
+        /// ψ_c at the tangent coordinates of the difference d = x − x_c reaches x
+        bool chartPointIs(const Chart &c, const Eigen::VectorXd &d, const Eigen::VectorXd &x) const;
         int connectQueryState(const Eigen::VectorXd &x);
         std::vector<int> shortestPath(int from, int to) const;
         bool smooth(const std::vector<Eigen::VectorXd> &path, const std::vector<int> &ids,
