@@ -148,6 +148,8 @@ namespace cablenav::planning
                            "0,1");
         declareParam<bool>("lazy_confirmation", this, &ContinuationPlanner::setLazyConfirmation,
                            &ContinuationPlanner::getLazyConfirmation, "0,1");
+        declareParam<bool>("partial_expansion", this, &ContinuationPlanner::setPartialExpansion,
+                           &ContinuationPlanner::getPartialExpansion, "0,1");
 
         // index -1 is the query point query_ (findChart)
         nn_.setDistanceFunction([this](const int &a, const int &b) {
@@ -554,14 +556,38 @@ namespace cablenav::planning
         return c.P && c.P->findOpenVertex(c.r, v);
     }
 
-    bool ContinuationPlanner::expandOne(int i, int &child)
+    bool ContinuationPlanner::bestVertex(Search &s, int c, std::size_t &v, double &key)
+    {
+        const Chart &ch = *charts_[c];
+        if (!ch.P)
+            return false;
+        // the child of vertex u is made near p = x_c + Φ r u/|u|: its key is about g(c) + cost(x_c, p) + h(p), which
+        // is never below g(c) + h(c) for a metric cost (so a chart's key only grows as its vertices are used)
+        const double gc = s.g[c];
+        return ch.P->bestOpenVertex(
+            ch.r,
+            [&](std::size_t u) {
+                const auto w = ch.P->vertex(u);
+                vp_ = ch.x;
+                vp_.noalias() += (ch.r / w.norm()) * (ch.phi * w);
+                double h = inf;
+                for (const auto &g : s.goals)
+                    h = std::min(h, cost(vp_, g));
+                return gc + cost(ch.x, vp_) + h;
+            },
+            v, key);
+    }
+
+    bool ContinuationPlanner::expandOne(int i, int &child, const std::size_t *vertex)
     {
         child = -1;
         Chart &c = *charts_[i];
         if (!c.P)
             return false;
         std::size_t v;
-        if (!c.P->findOpenVertex(c.r, v))
+        if (vertex)
+            v = *vertex;
+        else if (!c.P->findOpenVertex(c.r, v))
             return c.P->compact(), false;  // closed: the polytope gives its storage slack back
         plane_ = c.P->vertex(v);
         plane_ *= c.r / plane_.norm();
@@ -1006,8 +1032,44 @@ namespace cablenav::planning
             }
             ++s.expansions;
             const double hc = heuristic(s, c);
+
             bool better = false;
             int child;
+            if (strategy_ == Strategy::AStar && partialExpansion_)
+            {
+                // Partial Expansion A*: expand the open vertex whose child has the smallest key while no other
+                // chart's key is smaller; then the chart waits in the queue with the key of its best open vertex
+                std::size_t v;
+                double kv;
+                while (!limitHit(s, ptc) && bestVertex(s, c, v, kv))
+                {
+                    if (!s.open.empty() && kv > s.open.top().first)
+                    {
+                        push(s, c, kv);
+                        break;
+                    }
+                    expandOne(c, child, &v);
+                    if (child < 0 || charts_[child]->frontier)
+                        continue;
+                    s.grow(charts_.size());
+                    if (goalIn(s, child) >= 0)
+                    {
+                        relax(s, c);
+                        if (s.reached[child])
+                        {
+                            s.goalIndex = goalIn(s, child);
+                            s.goalChart = child;
+                            return;
+                        }
+                    }
+                }
+                if (s.stopped)
+                    return;
+                if (s.key[c] == inf && charts_[c]->P)
+                    charts_[c]->P->compact();  // closed
+                relax(s, c);
+                continue;
+            }
             while (!limitHit(s, ptc) && expandOne(c, child))
             {
                 if (child < 0 || charts_[child]->frontier)

@@ -112,6 +112,8 @@ namespace cablenav::problem
                   "shortcut the path while every motion stays valid"}},
                 {{"continuation", "lazy_confirmation", T::Boolean, "true", "true, false",
                   "screen edges by the sampled motion check, run the bounded-step stage on the path's edges only"}},
+                {{"continuation", "partial_expansion", T::Boolean, "true", "true, false",
+                  "A*: a chart's vertices are expanded one at a time, best child key first (false: all at once)"}},
             };
             return t;
         }

@@ -1,5 +1,8 @@
 // The continuation planner on textbook manifolds (sphere, torus, 3-sphere) and on the paper's queries.
+#include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -268,93 +271,102 @@ TEST(ContinuationTextbook, ChartRadiiFollowTheCurvatureBothWaysAndCellsKeepTheCu
     // A* covers the square [-2, 2]² of the bump's graph (the goal is off the manifold, so the atlas is proved to
     // cover the start's component). Charts shrink on the bump; their children grow back to the full radius as soon
     // as a step is flat again, so every chart away from the bump has the radius parameter.
+    // Both orders of A*'s expansion (a chart's vertices one at a time or all at once) make such atlases; the
+    // children of shrunk charts made by flat steps are counted over both.
     auto bump = std::make_shared<BumpConstraint>(0.3, 0.3);
     const double r = 0.2;
     const Eigen::Vector3d lo(-2, -2, -1), hi(2, 2, 1);
-    auto t = makeTextbook(bump, Eigen::Vector3d(0, 0, bump->height(0, 0)), Eigen::Vector3d(0, 0, 3), r, lo, hi);
-    t.ss->solve(ob::timedPlannerTerminationCondition(120.0));
-    ASSERT_TRUE(t.planner->provedInfeasible()) << t.planner->lastMessage();
-    std::uniform_real_distribution<double> u(-1.9, 1.9);
-    expectClosedCovering(
-        *t.planner,
-        [&](std::mt19937 &rng) {
-            const double x = u(rng), y = u(rng);
-            return Eigen::VectorXd(Eigen::Vector3d(x, y, bump->height(x, y)));
-        },
-        0.01);
-    const std::size_t n = t.planner->chartCount();
-    double smallest = r;
-    std::size_t far = 0, farFull = 0;
-    for (std::size_t i = 0; i < n; ++i)
+    std::size_t flatChildrenOfShrunk = 0;
+    for (const bool partial : {true, false})
     {
-        const auto ci = t.planner->chartInfo(i);
-        smallest = std::min(smallest, ci.radius);
-        if (!ci.frontier && ci.centre.head<2>().norm() > 1.2)
+        SCOPED_TRACE(partial ? "partial expansion" : "full expansion");
+        auto t = makeTextbook(bump, Eigen::Vector3d(0, 0, bump->height(0, 0)), Eigen::Vector3d(0, 0, 3), r, lo, hi);
+        t.planner->setPartialExpansion(partial);
+        t.ss->solve(ob::timedPlannerTerminationCondition(120.0));
+        ASSERT_TRUE(t.planner->provedInfeasible()) << t.planner->lastMessage();
+        std::uniform_real_distribution<double> u(-1.9, 1.9);
+        expectClosedCovering(
+            *t.planner,
+            [&](std::mt19937 &rng) {
+                const double x = u(rng), y = u(rng);
+                return Eigen::VectorXd(Eigen::Vector3d(x, y, bump->height(x, y)));
+            },
+            0.01);
+        const std::size_t n = t.planner->chartCount();
+        double smallest = r;
+        std::size_t far = 0, farFull = 0;
+        for (std::size_t i = 0; i < n; ++i)
         {
-            ++far;
-            farFull += ci.radius == r;
+            const auto ci = t.planner->chartInfo(i);
+            smallest = std::min(smallest, ci.radius);
+            if (!ci.frontier && ci.centre.head<2>().norm() > 1.2)
+            {
+                ++far;
+                farFull += ci.radius == r;
+            }
         }
-    }
-    EXPECT_LT(smallest, 0.7 * r);  // the bump's curvature shrank charts
-    EXPECT_GT(far, 50u);
-    EXPECT_EQ(farFull, far) << "charts away from the bump that did not grow back to the radius " << r;
+        EXPECT_LT(smallest, 0.7 * r);  // the bump's curvature shrank charts
+        EXPECT_GT(far, 50u);
+        EXPECT_EQ(farFull, far) << "charts away from the bump that did not grow back to the radius " << r;
 
-    // A child of a shrunk chart (step from its parent 0.4 r to 0.78 r) made by a flat step (its centre within ε / 10
-    // of the parent's tangent plane, the tangent plane turned by less than α / 3) starts with the full radius at
-    // once, not a little above its parent's.
-    Eigen::MatrixXd Jp(1, 3), Jc(1, 3);
-    std::size_t flatChildrenOfShrunk = 0, fullAtOnce = 0;
-    for (std::size_t i = 0; i < n; ++i)
-    {
-        const auto ci = t.planner->chartInfo(i);
-        if (ci.parent < 0 || ci.frontier)
-            continue;
-        const auto cp = t.planner->chartInfo(static_cast<std::size_t>(ci.parent));
-        bump->jacobian(cp.centre, Jp);
-        bump->jacobian(ci.centre, Jc);
-        const Eigen::Vector3d np = Jp.row(0).transpose().normalized(), nc = Jc.row(0).transpose().normalized();
-        const double deviation = std::abs(np.dot(ci.centre - cp.centre));
-        const double angle = std::acos(std::min(1.0, std::abs(np.dot(nc))));
-        // the step's length: the tangential distance from the parent's centre (the parent's radius at the time)
-        const Eigen::Vector3d d = ci.centre - cp.centre;
-        const double step = std::sqrt(d.squaredNorm() - std::pow(np.dot(d), 2));
-        if (step < 0.78 * r && step > 0.4 * r && deviation < 0.02 / 10 && angle < 0.4 / 3)
+        // A child of a shrunk chart (step from its parent 0.4 r to 0.78 r) made by a flat step (its centre within ε / 10
+        // of the parent's tangent plane, the tangent plane turned by less than α / 3) starts with the full radius at
+        // once, not a little above its parent's.
+        Eigen::MatrixXd Jp(1, 3), Jc(1, 3);
+        std::size_t fullAtOnce = 0, flat = 0;
+        for (std::size_t i = 0; i < n; ++i)
         {
-            ++flatChildrenOfShrunk;
-            fullAtOnce += ci.initialRadius == r;
+            const auto ci = t.planner->chartInfo(i);
+            if (ci.parent < 0 || ci.frontier)
+                continue;
+            const auto cp = t.planner->chartInfo(static_cast<std::size_t>(ci.parent));
+            bump->jacobian(cp.centre, Jp);
+            bump->jacobian(ci.centre, Jc);
+            const Eigen::Vector3d np = Jp.row(0).transpose().normalized(), nc = Jc.row(0).transpose().normalized();
+            const double deviation = std::abs(np.dot(ci.centre - cp.centre));
+            const double angle = std::acos(std::min(1.0, std::abs(np.dot(nc))));
+            // the step's length: the tangential distance from the parent's centre (the parent's radius at the time)
+            const Eigen::Vector3d d = ci.centre - cp.centre;
+            const double step = std::sqrt(d.squaredNorm() - std::pow(np.dot(d), 2));
+            if (step < 0.78 * r && step > 0.4 * r && deviation < 0.02 / 10 && angle < 0.4 / 3)
+            {
+                ++flat;
+                fullAtOnce += ci.initialRadius == r;
+            }
         }
+        flatChildrenOfShrunk += flat;
+        EXPECT_EQ(fullAtOnce, flat);
+
+        // Every chart's cell is the power-diagram cell of the radii it has now: for each pair of overlapping balls, the
+        // vertices x_i + Φ_i v of chart i's polytope satisfy v·s ≤ (|s|² + r_i² − r_k²) / 2 with s = Φ_iᵀ(x_k − x_i).
+        // Here v·s = (x − x_i)·d and |s|² = |d|² − (ν·d)² with ν the unit normal at x_i (any basis Φ_i).
+        std::size_t pairs = 0, violations = 0;
+        Eigen::MatrixXd J(1, 3);
+        for (std::size_t i = 0; i < n; ++i)
+        {
+            const auto ci = t.planner->chartInfo(i);
+            if (ci.frontier)
+                continue;
+            bump->jacobian(ci.centre, J);
+            const Eigen::Vector3d nu = J.row(0).transpose().normalized();
+            const auto poly = t.planner->chartPolygon(i);
+            for (std::size_t k = 0; k < n; ++k)
+            {
+                const auto ck = t.planner->chartInfo(k);
+                const Eigen::Vector3d d = ck.centre - ci.centre;
+                if (k == i || d.norm() >= ci.radius + ck.radius)
+                    continue;
+                ++pairs;
+                const double s2 = d.squaredNorm() - std::pow(nu.dot(d), 2);
+                const double b = 0.5 * (s2 + ci.radius * ci.radius - ck.radius * ck.radius);
+                for (const Eigen::VectorXd &x : poly)
+                    violations += (x - ci.centre).dot(d) > b + 1e-9;
+            }
+        }
+        EXPECT_GT(pairs, 500u);
+        EXPECT_EQ(violations, 0u) << "polytope vertices beyond the plane of the current radii";
     }
     EXPECT_GT(flatChildrenOfShrunk, 3u);
-    EXPECT_EQ(fullAtOnce, flatChildrenOfShrunk);
-
-    // Every chart's cell is the power-diagram cell of the radii it has now: for each pair of overlapping balls, the
-    // vertices x_i + Φ_i v of chart i's polytope satisfy v·s ≤ (|s|² + r_i² − r_k²) / 2 with s = Φ_iᵀ(x_k − x_i).
-    // Here v·s = (x − x_i)·d and |s|² = |d|² − (ν·d)² with ν the unit normal at x_i (any basis Φ_i).
-    std::size_t pairs = 0, violations = 0;
-    Eigen::MatrixXd J(1, 3);
-    for (std::size_t i = 0; i < n; ++i)
-    {
-        const auto ci = t.planner->chartInfo(i);
-        if (ci.frontier)
-            continue;
-        bump->jacobian(ci.centre, J);
-        const Eigen::Vector3d nu = J.row(0).transpose().normalized();
-        const auto poly = t.planner->chartPolygon(i);
-        for (std::size_t k = 0; k < n; ++k)
-        {
-            const auto ck = t.planner->chartInfo(k);
-            const Eigen::Vector3d d = ck.centre - ci.centre;
-            if (k == i || d.norm() >= ci.radius + ck.radius)
-                continue;
-            ++pairs;
-            const double s2 = d.squaredNorm() - std::pow(nu.dot(d), 2);
-            const double b = 0.5 * (s2 + ci.radius * ci.radius - ck.radius * ck.radius);
-            for (const Eigen::VectorXd &x : poly)
-                violations += (x - ci.centre).dot(d) > b + 1e-9;
-        }
-    }
-    EXPECT_GT(pairs, 500u);
-    EXPECT_EQ(violations, 0u) << "polytope vertices beyond the plane of the current radii";
 }
 
 TEST(ContinuationTextbook, AStarPathOnTheSphereIsNearTheGreatCircle)
@@ -379,6 +391,90 @@ TEST(ContinuationTextbook, AStarPathOnTheSphereIsNearTheGreatCircle)
     const double gc = std::atan2(start.cross(goal).norm(), start.dot(goal));
     EXPECT_GE(len, gc - 1e-9);
     EXPECT_LE(len, gc + 3 * r);
+}
+
+namespace
+{
+    /// the plane z = 0 in R^3
+    class PlaneConstraint : public ob::Constraint
+    {
+    public:
+        PlaneConstraint() : ob::Constraint(3, 1)
+        {
+        }
+        void function(const Eigen::Ref<const Eigen::VectorXd> &x, Eigen::Ref<Eigen::VectorXd> out) const override
+        {
+            out[0] = x[2];
+        }
+        void jacobian(const Eigen::Ref<const Eigen::VectorXd> &, Eigen::Ref<Eigen::MatrixXd> out) const override
+        {
+            out << 0, 0, 1;
+        }
+    };
+
+    struct PlaneRun
+    {
+        std::size_t charts = 0;
+        double cost = 0;    ///< of the graph path (no smoothing)
+        double excess = 0;  ///< largest |x - start| + |x - goal| over the charts made, minus the path's cost
+    };
+
+    /// A* around a disc (|x, y| < 0.5, invalid states and motions) on the plane, from (-1.5, 0.05) to (1.5, 0)
+    PlaneRun planeAroundADisc(bool partial, double r)
+    {
+        const Eigen::Vector3d start(-1.5, 0.05, 0), goal(1.5, 0, 0);
+        const double disc = 0.5;
+        auto clear = [disc](const Eigen::VectorXd &a, const Eigen::VectorXd &b) {
+            // the segment's distance from the disc's centre
+            const Eigen::Vector2d p = a.head<2>(), d = b.head<2>() - a.head<2>();
+            const double t = d.squaredNorm() > 0 ? std::clamp(-p.dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+            return (p + t * d).norm() >= disc;
+        };
+        auto t = makeTextbook(std::make_shared<PlaneConstraint>(), start, goal, r, Eigen::Vector3d(-2, -2, -1),
+                              Eigen::Vector3d(2, 2, 1), clear);
+        ob::SpaceInformation *si = t.ss->getSpaceInformation().get();
+        si->setStateValidityChecker([si, disc](const ob::State *s) {
+            const Eigen::VectorXd x = *s->as<ob::ConstrainedStateSpace::StateType>();
+            return si->satisfiesBounds(s) && x.head<2>().norm() >= disc;
+        });
+        t.planner->setSmoothing(false);
+        t.planner->setPartialExpansion(partial);
+        PlaneRun out;
+        EXPECT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(60.0)), ob::PlannerStatus::EXACT_SOLUTION);
+        const auto &path = t.ss->getSolutionPath();
+        for (std::size_t k = 1; k < path.getStateCount(); ++k)
+            out.cost += (PredicateMotionValidator::vec(path.getState(k)) -
+                         PredicateMotionValidator::vec(path.getState(k - 1))).norm();
+        out.charts = t.planner->chartCount();
+        out.excess = -std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < out.charts; ++i)
+        {
+            const Eigen::VectorXd x = t.planner->chartInfo(i).centre;
+            out.excess = std::max(out.excess, (x - start).norm() + (x - goal).norm() - out.cost);
+        }
+        return out;
+    }
+}  // namespace
+
+TEST(ContinuationAStar, PartialExpansionMakesOnlyChartsWhoseKeysStayBelowThePathCost)
+{
+    // A* with a consistent heuristic closes charts in the order of g + h. Expanded all at once, a popped chart makes
+    // children in every direction, also ones whose g + h exceeds the cost of the path found; expanded one vertex at a
+    // time (best child key first, the chart back in the queue with its next vertex's key), only children whose key
+    // reaches the top of the queue are made: every chart centre x then has |x - s| + |x - g| <= g + h of its key,
+    // which stays near the path's cost (the search ends when a child covers the goal, and a key is the cost of the
+    // straight step to the vertex's point, not of the path that later reaches it), and the path is as short.
+    const double r = 0.1;
+    const PlaneRun full = planeAroundADisc(false, r), partial = planeAroundADisc(true, r);
+    RecordProperty("charts_full", static_cast<int>(full.charts));
+    RecordProperty("charts_partial", static_cast<int>(partial.charts));
+    EXPECT_GT(full.excess, r) << "full expansion makes charts beyond the path's ellipse";
+    EXPECT_LE(partial.excess, 0.1 * r) << "a chart whose key exceeds the path's cost was made";
+    EXPECT_LT(partial.charts, full.charts * 2 / 3);
+    EXPECT_LE(partial.cost, full.cost * 1.02);
+    std::cout << "full: " << full.charts << " charts, cost " << full.cost << ", excess " << full.excess
+              << "; partial: " << partial.charts << " charts, cost " << partial.cost << ", excess " << partial.excess
+              << "\n";
 }
 
 TEST(ContinuationTextbook, APointOfTheChartFartherThanEpsilonFromItsTangentPlaneIsInTheChart)
@@ -664,6 +760,9 @@ TEST(ContinuationGoal, CoveringChartWhoseMotionToTheGoalIsInvalidIsNotTheConnect
     const Eigen::VectorXd none;
     const Eigen::Vector3d start(1, 0, 0), goal(0, 1, 0);
     auto t = makeTextbook(std::make_shared<SphereConstraint>(3), start, goal, 0.1, none, none, GoalWall::motionValid);
+    // the wall is placed for the atlas of A* that expands a chart's vertices all at once (farthest first); the goal
+    // test and its connection do not depend on the order of expansion
+    t.planner->setPartialExpansion(false);
     ASSERT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(120.0)), ob::PlannerStatus::EXACT_SOLUTION)
         << t.planner->lastMessage();
     {

@@ -144,6 +144,18 @@ namespace cablenav::planning
         {
             return lazyConfirmation_;
         }
+        /// \brief A*: expand a popped chart's open vertices one at a time, the one whose child would have the smallest
+        /// g + h first, and put the chart back in the queue with the key of its best remaining vertex once another
+        /// chart's key is smaller (Partial Expansion A*; default true). false: a popped chart makes all its children
+        /// at once, farthest vertex first. Every chart is still expanded before "no path" is claimed.
+        void setPartialExpansion(bool on)
+        {
+            partialExpansion_ = on;
+        }
+        bool getPartialExpansion() const
+        {
+            return partialExpansion_;
+        }
         void setPeriodicCoordinates(std::vector<int> coords);
         /// \brief Declare the constraint's Jacobian to be [A | D] with D diagonal in its last n − k columns (the
         /// reduced navigation constraint: one barrier variable per margin). ψ's Newton step then eliminates the
@@ -250,7 +262,10 @@ namespace cablenav::planning
         void reclipAfterShrink(Chart &c);
         void clipTowards(Chart &c, const Eigen::VectorXd &d, bool reversed, double rOther, int id);
         void clipWithNeighbours(int j);
-        bool expandOne(int i, int &child);
+        /// \p vertex: the open vertex of chart i to expand (default: the farthest one)
+        bool expandOne(int i, int &child, const std::size_t *vertex = nullptr);
+        /// A*: the open vertex of chart c whose child would have the smallest g + h, and that key
+        bool bestVertex(Search &s, int c, std::size_t &v, double &key);
         bool psi(const Chart &c, const Eigen::VectorXd &s);
         bool isOpen(int i) const;
         bool edgeValid(int c, std::size_t slot);
@@ -316,6 +331,7 @@ namespace cablenav::planning
         /// (a segment's verdict does not depend on the direction it is checked in)
         std::unordered_map<std::uint64_t, bool> shortcutScreens_, shortcutChecks_;
         bool lazyConfirmation_ = true;
+        bool partialExpansion_ = true;
         const manifold::StagedMotionValidator *staged_ = nullptr;
 
         std::vector<std::unique_ptr<Chart>> charts_;
@@ -326,7 +342,7 @@ namespace cablenav::planning
 
         // workspaces (no heap allocation in the inner loops)
         mutable ompl::base::State *stateA_ = nullptr, *stateB_ = nullptr;
-        mutable Eigen::VectorXd query_, dw_, bw_, distWork_;  ///< nn query point; difference workspaces
+        mutable Eigen::VectorXd query_, dw_, bw_, distWork_, vp_;  ///< nn query point; difference workspaces
         std::vector<int> near_;
         // (not ColPivHouseholderQR<MatrixXd> / PartialPivLU<MatrixXd>: libompl.so exports its own Eigen 3.3
         // instances of those, whose layout differs from Eigen 3.4's; these types are not among its symbols)

@@ -152,6 +152,28 @@ namespace cablenav::planning
         /// method is not safe to call concurrently on one polytope).
         bool findOpenVertex(double r, std::size_t &id) const;
 
+        /// \brief The open vertex (live, norm > r + tolerance(), not marked used) with the smallest score(id);
+        /// returns false if none. O(live vertices), no allocation; ties go to the earlier vertex of vertexIds().
+        template <class Score>
+        bool bestOpenVertex(double r, Score &&score, std::size_t &id, double &best) const
+        {
+            bool found = false;
+            for (const std::uint32_t u : alive_)
+            {
+                const Slot &v = slots_[u];
+                if (v.used || !(v.norm > r + tol_))
+                    continue;
+                const double f = score(static_cast<std::size_t>(u));
+                if (!found || f < best)
+                {
+                    best = f;
+                    id = u;
+                    found = true;
+                }
+            }
+            return found;
+        }
+
         /// \brief Marks a live vertex used (it points at a frontier that was already expanded).
         /// The mark stays while the vertex lives; vertices created by later clips are not used,
         /// even if made on an edge of a used vertex.
