@@ -371,6 +371,10 @@ namespace cablenav::planning
         c->jacobian(x, Jc_);
         if (!Jc_.allFinite())
             return false;
+        // [A | D] with D diagonal, 2-D motions: the same Householder QR of Jᵀ on its band. Its rounding differs from
+        // the dense QR's; the 2-D atlases keep their chart counts, the 3-D and 6-D GBF atlases grew (docs/decisions.md)
+        if (diagonalAux_ && k_ == 2 && Jc_.rows() + k_ == n_)
+            return banded_.compute(Jc_, basis);
         qr_.compute(Jc_.transpose());
         // full rank n - k: no tiny diagonal entry of R (relative to the largest)
         const auto diag = qr_.matrixQR().diagonal().cwiseAbs();

@@ -5,6 +5,7 @@
 #include <limits>
 #include <random>
 
+#include <Eigen/QR>
 #include <gtest/gtest.h>
 #include <ompl/base/ConstrainedSpaceInformation.h>
 #include <ompl/base/MotionValidator.h>
@@ -18,6 +19,7 @@
 
 #include "TestUtil.h"
 #include "cablenav/manifold/StagedMotionValidator.h"
+#include "cablenav/planning/DiagonalBlockNullBasis.h"
 #include "cablenav/planning/ContinuationPlanner.h"
 #include "cablenav/problem/Planning.h"
 
@@ -1043,6 +1045,44 @@ TEST(ContinuationBlockElimination, PsiThatEliminatesTheBarriersMakesTheChartsOfT
     full.manifold = "full";
     problem::PlanningContext ctx(full, "atlas-astar", {{"precheck", "false"}});
     EXPECT_FALSE(ctx.continuation()->diagonalAuxiliaryBlock());
+}
+
+TEST(ContinuationBlockElimination, TheBandedQrGivesTheTangentBasisOfTheDenseQr)
+{
+    // J = [A | D] (m × (m + k), D diagonal): DiagonalBlockNullBasis is the Householder QR of Jᵀ on its band. Its basis
+    // must be the dense HouseholderQR's (last k columns of Q) up to rounding, orthonormal and in null(J), for the
+    // motion dimensions of the navigation constraint (2, 3, 6) and for entries of D of mixed sizes and signs; a
+    // rank-deficient J is refused like the dense path refuses it.
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1, 1);
+    planning::DiagonalBlockNullBasis banded;
+    for (const int k : {2, 3, 6})
+        for (int trial = 0; trial < 20; ++trial)
+        {
+            const int m = 24, n = m + k;
+            Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, n);
+            for (int r = 0; r < m; ++r)
+            {
+                for (int c = 0; c < k; ++c)
+                    J(r, c) = u(rng) * std::pow(10.0, 2 * u(rng));
+                J(r, k + r) = (u(rng) < 0 ? -1 : 1) * std::pow(10.0, 3 * u(rng));
+            }
+            Eigen::MatrixXd B, D(n, k);
+            ASSERT_TRUE(banded.compute(J, B)) << "k " << k << " trial " << trial;
+            Eigen::HouseholderQR<Eigen::MatrixXd> qr(J.transpose());
+            D.setZero();
+            D.bottomRows(k).setIdentity();
+            D.applyOnTheLeft(qr.householderQ());
+            EXPECT_LT((B - D).cwiseAbs().maxCoeff(), 1e-12) << "k " << k << " trial " << trial;
+            EXPECT_LT((B.transpose() * B - Eigen::MatrixXd::Identity(k, k)).cwiseAbs().maxCoeff(), 1e-13);
+            EXPECT_LT((J * B).cwiseAbs().maxCoeff(), 1e-10 * J.cwiseAbs().maxCoeff());
+        }
+    // a zero row: J has rank m - 1
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(24, 26), B;
+    for (int r = 0; r < 24; ++r)
+        J(r, 2 + r) = 1 + r;
+    J.row(7).setZero();
+    EXPECT_FALSE(banded.compute(J, B));
 }
 
 TEST(ContinuationEdges, TheScreenBetweenValidCentresAnswersAsTheScreen)

@@ -16,6 +16,7 @@
 #include <ompl/datastructures/NearestNeighborsGNAT.h>
 
 #include "cablenav/manifold/StagedMotionValidator.h"
+#include "cablenav/planning/DiagonalBlockNullBasis.h"
 #include "cablenav/planning/Polytope.h"
 
 namespace cablenav::planning
@@ -160,7 +161,8 @@ namespace cablenav::planning
         /// \brief Declare the constraint's Jacobian to be [A | D] with D diagonal in its last n − k columns (the
         /// reduced navigation constraint: one barrier variable per margin). ψ's Newton step then eliminates the
         /// barrier block: a k × k system instead of the n × n LU. Where a Jacobian lacks that form (a tiny diagonal
-        /// entry, or a singular k × k system), the step takes the LU.
+        /// entry, or a singular k × k system), the step takes the LU. For 2-D motions the tangent basis takes the
+        /// Householder QR of Jᵀ on its band (DiagonalBlockNullBasis).
         void setDiagonalAuxiliaryBlock(bool on)
         {
             diagonalAux_ = on;
@@ -352,6 +354,7 @@ namespace cablenav::planning
         RowMatrix A_;
         mutable Eigen::MatrixXd Jc_, Q_;
         mutable Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
+        mutable DiagonalBlockNullBasis banded_;  ///< the tangent basis of a Jacobian [A | D] (setDiagonalAuxiliaryBlock)
         Eigen::PartialPivLU<RowMatrix> lu_;
         // J = [A | D] with D diagonal (setDiagonalAuxiliaryBlock): the block elimination's workspaces
         bool diagonalAux_ = false;
