@@ -75,6 +75,11 @@ namespace cablenav::planning
         bool numericFailure = false;       ///< valid centre but no tangent basis: a proof cannot rely on it
         unsigned int givenUp = 0;          ///< polytope vertices abandoned at the minimum radius
         std::vector<Neighbour> nbrs;       ///< charts whose balls intersected this one's when it was made
+        /// partial expansion: cost(x, p) + h(p) of the child point p of each open vertex, by vertex slot, with the
+        /// vertex's generation (valid for one search and one radius: p moves with r); freed when the chart closes
+        std::vector<std::pair<std::uint32_t, double>> vertexKeys;
+        double vertexKeysRadius = -1;
+        std::uint64_t vertexKeysSearch = 0;
         mutable bool registered = false;   ///< entered into OMPL's atlas (registerCharts)
     };
 
@@ -91,6 +96,7 @@ namespace cablenav::planning
         std::vector<double> g, key, h;
         std::vector<char> reached;
         std::vector<int> returns;
+        std::uint64_t id = 0;              ///< distinguishes the searches of one planner (the goals may differ)
         std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>> open;
 
         /// forget the search (not the goals, the start chart or the counters): it starts again from the start chart
@@ -562,22 +568,37 @@ namespace cablenav::planning
 
     bool ContinuationPlanner::bestVertex(Search &s, int c, std::size_t &v, double &key)
     {
-        const Chart &ch = *charts_[c];
+        Chart &ch = *charts_[c];
         if (!ch.P)
             return false;
         // the child of vertex u is made near p = x_c + Φ r u/|u|: its key is about g(c) + cost(x_c, p) + h(p), which
-        // is never below g(c) + h(c) for a metric cost (so a chart's key only grows as its vertices are used)
+        // is never below g(c) + h(c) for a metric cost (so a chart's key only grows as its vertices are used); the
+        // part after g(c) is kept per vertex while the search and the radius stay
+        if (ch.vertexKeysSearch != s.id || ch.vertexKeysRadius != ch.r)
+        {
+            ch.vertexKeys.clear();
+            ch.vertexKeysSearch = s.id;
+            ch.vertexKeysRadius = ch.r;
+        }
         const double gc = s.g[c];
         return ch.P->bestOpenVertex(
             ch.r,
             [&](std::size_t u) {
-                const auto w = ch.P->vertex(u);
-                vp_ = ch.x;
-                vp_.noalias() += (ch.r / w.norm()) * (ch.phi * w);
-                double h = inf;
-                for (const auto &g : s.goals)
-                    h = std::min(h, cost(vp_, g));
-                return gc + cost(ch.x, vp_) + h;
+                if (u >= ch.vertexKeys.size())
+                    ch.vertexKeys.resize(u + 1, {0, std::numeric_limits<double>::quiet_NaN()});
+                auto &e = ch.vertexKeys[u];
+                const std::uint32_t gen = ch.P->generation(u);
+                if (e.first != gen || std::isnan(e.second))
+                {
+                    const auto w = ch.P->vertex(u);
+                    vp_ = ch.x;
+                    vp_.noalias() += (ch.r / w.norm()) * (ch.phi * w);
+                    double h = inf;
+                    for (const auto &g : s.goals)
+                        h = std::min(h, cost(vp_, g));
+                    e = {gen, cost(ch.x, vp_) + h};
+                }
+                return gc + e.second;
             },
             v, key);
     }
@@ -1070,7 +1091,11 @@ namespace cablenav::planning
                 if (s.stopped)
                     return;
                 if (s.key[c] == inf && charts_[c]->P)
-                    charts_[c]->P->compact();  // closed
+                {
+                    // closed: the polytope gives its storage slack back, the vertex keys go
+                    charts_[c]->P->compact();
+                    std::vector<std::pair<std::uint32_t, double>>().swap(charts_[c]->vertexKeys);
+                }
                 relax(s, c);
                 continue;
             }
@@ -1336,6 +1361,7 @@ namespace cablenav::planning
         message_.clear();
         infeasible_ = false;
         Search s;
+        s.id = ++searches_;
         const ob::PlannerStatus::StatusType q = readQuery(s);
         if (q != ob::PlannerStatus::UNKNOWN)
             return q;

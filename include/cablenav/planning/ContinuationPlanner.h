@@ -329,6 +329,7 @@ namespace cablenav::planning
         bool infeasible_ = false;
         ProofTerms proofTerms_;
         std::size_t edgeChecks_ = 0, edgeConfirmations_ = 0, edgesRefuted_ = 0;
+        std::uint64_t searches_ = 0;  ///< solve() calls so far (Search::id)
         /// answers of smoothing's screens and whole checks between chart centres, by the unordered pair of charts
         /// (a segment's verdict does not depend on the direction it is checked in)
         std::unordered_map<std::uint64_t, bool> shortcutScreens_, shortcutChecks_;

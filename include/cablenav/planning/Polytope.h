@@ -174,6 +174,13 @@ namespace cablenav::planning
             return found;
         }
 
+        /// \brief A number that changes when slot id is freed: (id, generation(id)) names one vertex for the life of
+        /// the polytope (ids of cut vertices are reused).
+        std::uint32_t generation(std::size_t id) const
+        {
+            return slots_[id].generation;
+        }
+
         /// \brief Marks a live vertex used (it points at a frontier that was already expanded).
         /// The mark stays while the vertex lives; vertices created by later clips are not used,
         /// even if made on an edge of a used vertex.
