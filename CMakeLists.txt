@@ -68,6 +68,7 @@ add_library(cablenav_manifold
   src/manifold/PoseMotionChecker.cpp
   src/manifold/StateCoordinates.cpp
   src/manifold/NavigationValidityChecker.cpp
+  src/manifold/StagedMotionValidator.cpp
   src/manifold/PoseSpaceMotionValidator.cpp
   src/manifold/CollisionMotion.cpp
   src/manifold/MotionCoordinateProjection.cpp)
@@ -77,7 +78,8 @@ add_library(cablenav::manifold ALIAS cablenav_manifold)
 # planning: the continuation planner (A*, GBF) on OMPL's atlas, its polytopes
 add_library(cablenav_planning
   src/planning/Polytope.cpp
-  src/planning/ContinuationPlanner.cpp)
+  src/planning/ContinuationPlanner.cpp
+  src/planning/LazyConfirmationPlanner.cpp)
 target_link_libraries(cablenav_planning PUBLIC cablenav_manifold)
 add_library(cablenav::planning ALIAS cablenav_planning)
 

@@ -4,6 +4,8 @@
 #include <algorithm>
 
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/constraint/ConstrainedStateSpace.h>
 
 namespace ob = ompl::base;
 
@@ -33,18 +35,6 @@ namespace cablenav::manifold
         return r;
     }
 
-    bool PoseSpaceMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2) const
-    {
-        if (!si_->isValid(s2))
-        {
-            ++invalid_;
-            return false;
-        }
-        const bool ok = check(coordinates_(s1), coordinates_(s2)).valid;
-        ok ? ++valid_ : ++invalid_;
-        return ok;
-    }
-
     bool PoseSpaceMotionValidator::screenMotion(const ob::State *s1, const ob::State *s2) const
     {
         return si_->isValid(s2) && check(coordinates_(s1), coordinates_(s2), true).valid;
@@ -68,10 +58,40 @@ namespace cablenav::manifold
         return r.valid ? Verdict::Valid : r.undecided ? Verdict::Undecided : Verdict::Invalid;
     }
 
+    bool PoseSpaceMotionValidator::midpoint(const ob::State *s1, const ob::State *s2, ob::State *mid) const
+    {
+        const Eigen::VectorXd y1 = coordinates_(s1);
+        const Eigen::VectorXd y = y1 + 0.5 * checker_->motion().difference(y1, coordinates_(s2));
+        if (!coordinates_.constrained())
+        {
+            auto *rv = mid->as<ob::RealVectorStateSpace::StateType>();
+            for (Eigen::Index j = 0; j < y.size(); ++j)
+                rv->values[j] = y[j];
+            return true;
+        }
+        if (!constraint_)
+            return false;
+        Eigen::VectorXd x = coordinates_.ambient(s1, constraint_->getAmbientDimension());
+        x.head(y.size()) = y;
+        if (!constraint_->project(x))
+            return false;
+        mid->as<ob::ConstrainedStateSpace::StateType>()->copy(x);
+        return true;
+    }
+
     bool PoseSpaceMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2,
                                                std::pair<ob::State *, double> &lastValid) const
     {
-        const auto r = check(coordinates_(s1), coordinates_(s2));
+        const bool screen = screening();
+        if (screen && refuted(s1, s2))
+        {
+            ++invalid_;
+            if (lastValid.first != nullptr)
+                si_->copyState(lastValid.first, s1);
+            lastValid.second = 0;
+            return false;
+        }
+        const auto r = check(coordinates_(s1), coordinates_(s2), screen);
         if (r.valid && si_->isValid(s2))
         {
             ++valid_;
@@ -85,7 +105,7 @@ namespace cablenav::manifold
             double t = backoff;
             si_->getStateSpace()->interpolate(s1, s2, t, lastValid.first);
             if (t <= 0 || !si_->isValid(lastValid.first) ||
-                !check(coordinates_(s1), coordinates_(lastValid.first)).valid)
+                !check(coordinates_(s1), coordinates_(lastValid.first), screen).valid)
             {
                 si_->copyState(lastValid.first, s1);
                 t = 0;

@@ -19,6 +19,7 @@
 #include <ompl/util/Console.h>
 
 #include "cablenav/Errors.h"
+#include "cablenav/planning/LazyConfirmationPlanner.h"
 #include "cablenav/problem/BenchmarkLog.h"
 #include "cablenav/problem/Planning.h"
 #include "cablenav/problem/PlanningContext.h"
@@ -398,6 +399,20 @@ namespace cablenav::problem
                     run["det J certificate BOOLEAN"] = certified ? "1" : "0";
                     run["overrun BOOLEAN"] = "0";
                     std::size_t charts = cp != nullptr ? cp->chartCount() : ctx.charts();
+                    // lazy confirmation: whole checks of the motions of candidate paths, and how many failed
+                    std::size_t confirmations = 0, refuted = 0;
+                    if (cp != nullptr)
+                    {
+                        confirmations = cp->edgeConfirmations();
+                        refuted = cp->edgesRefuted();
+                    }
+                    else if (const auto *lp = dynamic_cast<const planning::LazyConfirmationPlanner *>(searched))
+                    {
+                        confirmations = lp->motionConfirmations();
+                        refuted = lp->motionsRefuted();
+                    }
+                    run["motion confirmations INTEGER"] = std::to_string(confirmations);
+                    run["motions refuted INTEGER"] = std::to_string(refuted);
                     bool verified = false;
                     std::ostringstream line;
                     if (exact)
@@ -422,6 +437,8 @@ namespace cablenav::problem
                              << ": " << status << (certified ? " (det J sign certificate)" : "")
                              << (exact ? (verified ? ", verified" : ", REJECTED by the verifier") : "")
                              << ", " << run["time REAL"] << " s, " << charts << " charts";
+                        if (confirmations > 0)
+                            line << ", " << confirmations << " path motions whole-checked (" << refuted << " refuted)";
                         progress(line.str());
                     }
                 });

@@ -35,7 +35,8 @@ namespace cablenav::problem
         {
             AnySpace,
             Constrained,
-            Atlas
+            Atlas,
+            OmplPlanners  ///< OMPL's planners on the spaces with the pose-space motion validator
         };
 
         struct Declared
@@ -63,6 +64,10 @@ namespace cablenav::problem
                   "opposite signs of det J (cablenav bench: off unless asked)"}},
                 {{"space", "motion_bounded_steps", T::Boolean, "true", "true, false",
                   "walk every accepted motion with steps a derivative enclosure proves (false: samples alone)"}},
+                {{"space", "lazy_confirmation", T::Boolean, "true", "true, false",
+                  "OMPL planners: search with the sampled motion check, run the bounded-step stage on the returned "
+                  "path's motions only (a refuted motion: search again)"},
+                 Scope::OmplPlanners},
                 {{"space", "projection_tolerance", T::Number, num(manifold::magic::projectionTolerance), "(0, 0.001]",
                   "Newton tolerance of a projection onto the manifold (norm of the scaled equations' residual): the "
                   "continuation planner's charts and OMPL's projections"},
@@ -130,6 +135,8 @@ namespace cablenav::problem
                     return isConstrained(spec.space);
                 case Scope::Atlas:
                     return hasAtlas(spec.space);
+                case Scope::OmplPlanners:
+                    return !spec.continuation() && spec.space != SpaceKind::PointwiseNaive;
             }
             return true;
         }
@@ -183,6 +190,9 @@ namespace cablenav::problem
                     return "the constrained spaces (atlas, projected, tangent-bundle)";
                 case Scope::Atlas:
                     return "the atlas spaces (atlas, tangent-bundle)";
+                case Scope::OmplPlanners:
+                    return "OMPL's planners on the atlas, projected, tangent-bundle and pointwise spaces (the "
+                           "continuation planner has continuation.lazy_confirmation)";
                 default:
                     return "every space";
             }

@@ -16,6 +16,7 @@
 #include "cablenav/manifold/NavigationValidityChecker.h"
 #include "cablenav/manifold/PoseSpaceMotionValidator.h"
 #include "cablenav/model/Pose.h"
+#include "cablenav/planning/LazyConfirmationPlanner.h"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -63,11 +64,12 @@ namespace cablenav::problem
         {
             auto motions = std::make_shared<manifold::PoseSpaceMotionValidator>(si, task_.checker(), constrained());
             motions->setCollisionChecker(problem_.collision);
+            motions->setConstraint(constraint_);  // null on the pose space
             si->setMotionValidator(motions);
         }
 
         installQuery();
-        setup_->setPlanner(allocatePlanner(spec_));
+        setup_->setPlanner(allocatePlanner(spec_, values_));
         configurePlanner(setup_->getPlanner(), spec_, values_);
         // the space's setup registers its default projections: ours replaces them before the planner's setup
         si->setup();
@@ -184,8 +186,9 @@ namespace cablenav::problem
         if (spec.space != spec_.space)
             throw InputError("planner \"" + specText + "\" runs on the " + toString(spec.space) +
                              " space, this context is " + toString(spec_.space));
-        auto planner = allocatePlanner(spec);
-        configurePlanner(planner, spec, ParameterValues(problem_, specText, params));
+        const ParameterValues values(problem_, specText, params);
+        auto planner = allocatePlanner(spec, values);
+        configurePlanner(planner, spec, values);
         return planner;
     }
 
@@ -231,11 +234,23 @@ namespace cablenav::problem
         return dynamic_cast<const planning::ContinuationPlanner *>(setup_->getPlanner().get());
     }
 
-    ob::PlannerPtr PlanningContext::allocatePlanner(const PlannerSpec &spec) const
+    bool PlanningContext::lazyConfirmation(const PlannerSpec &spec, const ParameterValues &values)
+    {
+        // the table admits the parameter only where it applies; pointwise-naive keeps OMPL's discrete checks
+        return !spec.continuation() && spec.space != SpaceKind::PointwiseNaive &&
+               values.boolean("space.lazy_confirmation", true);
+    }
+
+    ob::PlannerPtr PlanningContext::allocatePlanner(const PlannerSpec &spec, const ParameterValues &values) const
     {
         const auto si = setup_->getSpaceInformation();
         if (!spec.continuation())
-            return allocateOmplPlanner(spec.planner, si);
+        {
+            auto planner = allocateOmplPlanner(spec.planner, si);
+            if (lazyConfirmation(spec, values))
+                return std::make_shared<planning::LazyConfirmationPlanner>(planner);
+            return planner;
+        }
         auto p = std::make_shared<planning::ContinuationPlanner>(si);
         p->setStrategy(spec.planner == "atlas-astar" ? planning::ContinuationPlanner::Strategy::AStar
                                                      : planning::ContinuationPlanner::Strategy::GreedyBestFirst);

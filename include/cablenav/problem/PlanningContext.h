@@ -96,6 +96,13 @@ namespace cablenav::problem
         {
             return values_.boolean("space.precheck", true);
         }
+        /// \brief Parameter space.lazy_confirmation (default true; OMPL's planners except on pointwise-naive): the
+        /// planner searches with the motion validator's screen and its returned paths are whole-checked
+        /// (planning::LazyConfirmationPlanner).
+        bool lazyConfirmation() const
+        {
+            return lazyConfirmation(spec_, values_);
+        }
 
         /// \brief Motion coordinates y of a state of this context's space.
         Eigen::VectorXd motionCoordinates(const ompl::base::State *s) const;
@@ -131,7 +138,8 @@ namespace cablenav::problem
         void buildSpace();
         void applySpaceParameters();
         void installQuery();
-        ompl::base::PlannerPtr allocatePlanner(const PlannerSpec &spec) const;
+        ompl::base::PlannerPtr allocatePlanner(const PlannerSpec &spec, const ParameterValues &values) const;
+        static bool lazyConfirmation(const PlannerSpec &spec, const ParameterValues &values);
         void configurePlanner(const ompl::base::PlannerPtr &planner, const PlannerSpec &spec,
                               const ParameterValues &values) const;
 
