@@ -1041,6 +1041,20 @@ namespace cablenav::planning
         }
     }
 
+    bool ContinuationPlanner::childReachesGoal(Search &s, int c, int child)
+    {
+        // the goal chart counts once it is reached through a valid edge
+        s.grow(charts_.size());
+        if (goalIn(s, child) < 0)
+            return false;
+        relax(s, c);
+        if (!s.reached[child])
+            return false;
+        s.goalIndex = goalIn(s, child);
+        s.goalChart = child;
+        return true;
+    }
+
     void ContinuationPlanner::runSearch(Search &s, const ob::PlannerTerminationCondition &ptc)
     {
         while (s.goalChart < 0 && !s.open.empty() && !limitHit(s, ptc))
@@ -1074,19 +1088,8 @@ namespace cablenav::planning
                         break;
                     }
                     expandOne(c, child, &v);
-                    if (child < 0 || charts_[child]->frontier)
-                        continue;
-                    s.grow(charts_.size());
-                    if (goalIn(s, child) >= 0)
-                    {
-                        relax(s, c);
-                        if (s.reached[child])
-                        {
-                            s.goalIndex = goalIn(s, child);
-                            s.goalChart = child;
-                            return;
-                        }
-                    }
+                    if (child >= 0 && !charts_[child]->frontier && childReachesGoal(s, c, child))
+                        return;
                 }
                 if (s.stopped)
                     return;
@@ -1103,18 +1106,8 @@ namespace cablenav::planning
             {
                 if (child < 0 || charts_[child]->frontier)
                     continue;
-                s.grow(charts_.size());
-                if (goalIn(s, child) >= 0)
-                {
-                    // the goal chart counts once it is reached through a valid edge
-                    relax(s, c);
-                    if (s.reached[child])
-                    {
-                        s.goalIndex = goalIn(s, child);
-                        s.goalChart = child;
-                        return;
-                    }
-                }
+                if (childReachesGoal(s, c, child))
+                    return;
                 if (strategy_ == Strategy::GreedyBestFirst && heuristic(s, child) < hc)
                 {
                     better = true;

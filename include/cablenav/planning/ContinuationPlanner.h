@@ -307,6 +307,9 @@ namespace cablenav::planning
         void relax(Search &s, int c);
         bool limitHit(Search &s, const ompl::base::PlannerTerminationCondition &ptc);
         void connectCoveredGoal(Search &s);
+        /// a new interior child of c holds a goal: c's edges are relaxed, and if the child is reached it becomes the
+        /// search's goal chart (true)
+        bool childReachesGoal(Search &s, int c, int child);
         void runSearch(Search &s, const ompl::base::PlannerTerminationCondition &ptc);
         void searchForGoal(Search &s, const ompl::base::PlannerTerminationCondition &ptc);
         bool completeSearch(Search &s, const ompl::base::PlannerTerminationCondition &ptc);

@@ -62,14 +62,7 @@ namespace cablenav::planning
                     continue;
                 // applied to the later columns: rows i..i+k
                 for (Eigen::Index j = i + 1; j < m; ++j)
-                {
-                    double tmp = M_(i, j);
-                    for (Eigen::Index t = 1; t <= k; ++t)
-                        tmp += V_(t - 1, i) * M_(i + t, j);
-                    M_(i, j) -= tau * tmp;
-                    for (Eigen::Index t = 1; t <= k; ++t)
-                        M_(i + t, j) -= tau * V_(t - 1, i) * tmp;
-                }
+                    reflect(i, k, M_.col(j));
             }
             if (!(smallest > 1e-10 * largest))
                 return false;
@@ -78,23 +71,28 @@ namespace cablenav::planning
             basis.bottomRows(k).setIdentity();
             for (Eigen::Index i = m - 1; i >= 0; --i)
             {
-                const double tau = tau_[i];
-                if (tau == 0)
+                if (tau_[i] == 0)
                     continue;
                 for (Eigen::Index c = 0; c < k; ++c)
-                {
-                    double tmp = basis(i, c);
-                    for (Eigen::Index t = 1; t <= k; ++t)
-                        tmp += V_(t - 1, i) * basis(i + t, c);
-                    basis(i, c) -= tau * tmp;
-                    for (Eigen::Index t = 1; t <= k; ++t)
-                        basis(i + t, c) -= tau * V_(t - 1, i) * tmp;
-                }
+                    reflect(i, k, basis.col(c));
             }
             return true;
         }
 
     private:
+        /// reflection i (I - τ_i v vᵀ, v = (1, V_.col(i)) on rows i..i+k) applied to a column
+        template <class Column>
+        void reflect(Eigen::Index i, Eigen::Index k, Column x) const
+        {
+            const double tau = tau_[i];
+            double tmp = x[i];
+            for (Eigen::Index t = 1; t <= k; ++t)
+                tmp += V_(t - 1, i) * x[i + t];
+            x[i] -= tau * tmp;
+            for (Eigen::Index t = 1; t <= k; ++t)
+                x[i + t] -= tau * V_(t - 1, i) * tmp;
+        }
+
         Eigen::MatrixXd M_;    ///< n × m: Jᵀ, reduced in place (its band)
         Eigen::MatrixXd V_;    ///< k × m: the essential parts of the reflections
         Eigen::VectorXd tau_;  ///< the reflections' coefficients
