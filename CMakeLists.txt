@@ -79,7 +79,8 @@ add_library(cablenav::manifold ALIAS cablenav_manifold)
 add_library(cablenav_planning
   src/planning/Polytope.cpp
   src/planning/ContinuationPlanner.cpp
-  src/planning/LazyConfirmationPlanner.cpp)
+  src/planning/LazyConfirmationPlanner.cpp
+  src/planning/PlannerWrapper.cpp)
 target_link_libraries(cablenav_planning PUBLIC cablenav_manifold)
 add_library(cablenav::planning ALIAS cablenav_planning)
 

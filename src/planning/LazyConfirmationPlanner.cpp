@@ -9,20 +9,8 @@ namespace og = ompl::geometric;
 
 namespace cablenav::planning
 {
-    LazyConfirmationPlanner::LazyConfirmationPlanner(const ob::PlannerPtr &inner)
-      : ob::Planner(inner->getSpaceInformation(), inner->getName()), inner_(inner)
+    LazyConfirmationPlanner::LazyConfirmationPlanner(const ob::PlannerPtr &inner) : PlannerWrapper(inner)
     {
-        specs_ = inner_->getSpecs();
-        for (const auto &kv : inner_->params().getParams())
-            params_.add(kv.second);
-        for (const auto &[name, property] : inner_->getPlannerProgressProperties())
-        {
-            const auto read = property;
-            plannerProgressProperties_[name] = [this, read] {
-                std::lock_guard<std::mutex> lock(restartMutex_);
-                return read();
-            };
-        }
     }
 
     manifold::StagedMotionValidator *LazyConfirmationPlanner::staged() const
@@ -55,7 +43,8 @@ namespace cablenav::planning
             if (ptc)
                 return ob::PlannerStatus::TIMEOUT;
             // search again from scratch: OMPL's planners offer no way to drop one edge of their tree or roadmap
-            std::lock_guard<std::mutex> lock(restartMutex_);
+            // (under the progress properties' lock: BIT*'s clear() drops the sample set one of them reads)
+            std::lock_guard<std::mutex> lock(progressMutex());
             inner_->clear();
             if (!inner_->isSetup())
                 inner_->setup();
@@ -137,40 +126,8 @@ namespace cablenav::planning
 
     void LazyConfirmationPlanner::clear()
     {
-        ob::Planner::clear();
-        inner_->clear();
-        setup_ = setup_ && inner_->isSetup();  // a planner that must be set up again (BIT*) makes this one so
+        PlannerWrapper::clear();
         if (auto *validator = staged())
             validator->clearRefuted();
-    }
-
-    void LazyConfirmationPlanner::clearQuery()
-    {
-        ob::Planner::clearQuery();
-        inner_->clearQuery();
-    }
-
-    void LazyConfirmationPlanner::setProblemDefinition(const ob::ProblemDefinitionPtr &pdef)
-    {
-        ob::Planner::setProblemDefinition(pdef);
-        inner_->setProblemDefinition(pdef);
-    }
-
-    void LazyConfirmationPlanner::setup()
-    {
-        if (!setup_)
-            ob::Planner::setup();
-        if (!inner_->isSetup())
-            inner_->setup();
-    }
-
-    void LazyConfirmationPlanner::checkValidity()
-    {
-        inner_->checkValidity();
-    }
-
-    void LazyConfirmationPlanner::getPlannerData(ob::PlannerData &data) const
-    {
-        inner_->getPlannerData(data);
     }
 }  // namespace cablenav::planning

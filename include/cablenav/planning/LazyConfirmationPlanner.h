@@ -1,12 +1,10 @@
 #pragma once
 
 #include <cstddef>
-#include <mutex>
 #include <vector>
 
-#include <ompl/base/Planner.h>
-
 #include "cablenav/manifold/StagedMotionValidator.h"
+#include "cablenav/planning/PlannerWrapper.h"
 
 namespace cablenav::planning
 {
@@ -27,8 +25,8 @@ namespace cablenav::planning
     /// condition: a path in the problem definition after solve() is made of motions that passed the whole check,
     /// and a termination before one is confirmed leaves none (TIMEOUT). Without a staged validator it runs the
     /// planner as it is. For the runs: the same name, parameters, progress properties and planner data as the
-    /// wrapped planner (PrecheckedPlanner does the same).
-    class LazyConfirmationPlanner : public ompl::base::Planner
+    /// wrapped planner (PlannerWrapper).
+    class LazyConfirmationPlanner : public PlannerWrapper
     {
     public:
         explicit LazyConfirmationPlanner(const ompl::base::PlannerPtr &inner);
@@ -36,17 +34,6 @@ namespace cablenav::planning
         ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition &ptc) override;
         /// \brief Clears the planner it wraps and forgets the refuted motions.
         void clear() override;
-        void clearQuery() override;
-        void setProblemDefinition(const ompl::base::ProblemDefinitionPtr &pdef) override;
-        void setup() override;
-        void checkValidity() override;
-        void getPlannerData(ompl::base::PlannerData &data) const override;
-
-        /// \brief The planner that searches.
-        const ompl::base::PlannerPtr &inner() const
-        {
-            return inner_;
-        }
         /// \brief Whole checks run on the motions of returned paths in the last solve(), and how many failed.
         std::size_t motionConfirmations() const
         {
@@ -75,11 +62,6 @@ namespace cablenav::planning
         bool confirmMotion(const manifold::StagedMotionValidator &validator, const ompl::base::State *a,
                            const ompl::base::State *b, int depth, std::vector<ompl::base::State *> &out);
 
-        ompl::base::PlannerPtr inner_;
         std::size_t confirmations_ = 0, refuted_ = 0, searches_ = 0;
-        /// held by the progress properties and while the wrapped planner is cleared and set up again between two
-        /// searches: OMPL's benchmark reads the properties on another thread (BIT*'s clear() drops the sample set
-        /// that one of its properties reads)
-        mutable std::mutex restartMutex_;
     };
 }  // namespace cablenav::planning

@@ -7,16 +7,17 @@
 
 #include "cablenav/model/HexapodModel.h"
 #include "cablenav/model/Types.h"
+#include "cablenav/planning/PlannerWrapper.h"
 
 namespace cablenav::problem
 {
     /// \brief A planner that first tries the det J sign certificate (model/DetJCertificate.h) on its query and,
     /// when the certificate proves that no feasible path exists, returns at once without searching; otherwise it
     /// runs the planner it wraps. For the benchmark runner: ompl::tools::Benchmark times and records this planner
-    /// as it would the wrapped one (same name, parameters, progress properties, planner data), the certificate
+    /// as it would the wrapped one (same name, parameters, progress properties, planner data: PlannerWrapper), the certificate
     /// time included. OMPL 1.5.2 has no PlannerStatus::INFEASIBLE: a proof returns ABORT with
     /// provedInfeasible() (as the continuation planner does).
-    class PrecheckedPlanner : public ompl::base::Planner
+    class PrecheckedPlanner : public planning::PlannerWrapper
     {
     public:
         /// \param start, goal  the query's poses (det J is the same at every 2π-shifted copy)
@@ -26,16 +27,7 @@ namespace cablenav::problem
         ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition &ptc) override;
         void clear() override;
         void clearQuery() override;
-        void setProblemDefinition(const ompl::base::ProblemDefinitionPtr &pdef) override;
-        void setup() override;
-        void checkValidity() override;
-        void getPlannerData(ompl::base::PlannerData &data) const override;
 
-        /// \brief The planner searched when the certificate does not apply.
-        const ompl::base::PlannerPtr &inner() const
-        {
-            return inner_;
-        }
         /// \brief The last solve() was answered by the certificate.
         bool provedInfeasible() const
         {
@@ -48,7 +40,6 @@ namespace cablenav::problem
         }
 
     private:
-        ompl::base::PlannerPtr inner_;
         std::shared_ptr<const model::HexapodModel> model_;
         Pose start_, goal_;
         bool proved_ = false;
