@@ -354,7 +354,7 @@ namespace cablenav::planning
         return staged_->checkVerdict(stateA_, stateB_);
     }
 
-    bool ContinuationPlanner::diagonalInverse(const Eigen::MatrixXd &J)
+    bool ContinuationPlanner::diagonalInverse(const Eigen::MatrixXd &J) const
     {
         // J = [A | D], D = diag(d) in the last co columns, each d_r well above rounding relative to its row
         if (!diagonalAux_ || n_ - J.rows() != k_)
@@ -384,7 +384,7 @@ namespace cablenav::planning
         qr_.compute(Jc_.transpose());
         // full rank n - k: no tiny diagonal entry of R (relative to the largest)
         const auto diag = qr_.matrixQR().diagonal().cwiseAbs();
-        if (!(diag.minCoeff() > 1e-10 * diag.maxCoeff()))
+        if (!(diag.minCoeff() > DiagonalBlockNullBasis::rankTolerance * diag.maxCoeff()))
             return false;
         // the last k columns of Q (an orthonormal basis of the null space of J): Q applied to [0; I_k], without
         // forming the n × n Q
@@ -672,7 +672,7 @@ namespace cablenav::planning
         return true;
     }
 
-    bool ContinuationPlanner::psi(const Chart &c, const Eigen::VectorXd &s)
+    bool ContinuationPlanner::psi(const Chart &c, const Eigen::VectorXd &s) const
     {
         // ψ_i(s): the point x of M with Φᵀ(x - x_i) = s, started at x_i + Φ s (in d_); result in x_
         const auto &con = atlas_->getConstraint();
@@ -746,32 +746,16 @@ namespace cablenav::planning
 
     bool ContinuationPlanner::chartPointIs(const Chart &c, const Eigen::VectorXd &d, const Eigen::VectorXd &x) const
     {
-        // Newton on [F(y); Φᵀ(y - x_c) - s] = 0 with s = Φᵀ d, from x_c + Φ s (rare: no workspaces of the search)
-        const auto &con = atlas_->getConstraint();
-        const unsigned int co = n_ - k_;
+        // ψ at s = Φᵀ d (a query's test, never inside a chart's expansion, whose ψ result it would overwrite)
         const Eigen::VectorXd s = c.phi.transpose() * d;
-        Eigen::VectorXd y = c.x + c.phi * s, F(co), rhs(n_);
-        Eigen::MatrixXd J(co, n_);
-        RowMatrix A(n_, n_);
-        Eigen::PartialPivLU<RowMatrix> lu;
-        for (unsigned int it = 0; it <= con->getMaxIterations() && y.allFinite(); ++it)
-        {
-            con->function(y, F);
-            if (F.norm() <= con->getTolerance())
-            {
-                // x and y both solve F = 0 to the tolerance and differ only normal to the tangent plane
-                differenceInto(x, y, distWork_);
-                return distWork_.norm() <= std::max(1e-6 * (1 + x.norm()), 100 * con->getTolerance());
-            }
-            con->jacobian(y, J);
-            A.topRows(co) = J;
-            A.bottomRows(k_) = c.phi.transpose();
-            rhs.head(co) = F;
-            rhs.tail(k_) = c.phi.transpose() * (y - c.x) - s;
-            lu.compute(A);
-            y -= lu.solve(rhs);
-        }
-        return false;
+        d_ = c.x;
+        d_.noalias() += c.phi * s;
+        if (!psi(c, s))
+            return false;
+        // x and ψ(s) both solve F = 0 to the tolerance and differ only normal to the tangent plane
+        const double tol = atlas_->getConstraint()->getTolerance();
+        differenceInto(x, x_, distWork_);
+        return distWork_.norm() <= std::max(1e-6 * (1 + x.norm()), 100 * tol);
     }
 
     int ContinuationPlanner::findChart(const Eigen::VectorXd &xin) const
@@ -1080,8 +1064,14 @@ namespace cablenav::planning
                 // chart's key is smaller; then the chart waits in the queue with the key of its best open vertex
                 std::size_t v;
                 double kv;
-                while (!limitHit(s, ptc) && bestVertex(s, c, v, kv))
+                bool closed = false;
+                while (!limitHit(s, ptc))
                 {
+                    if (!bestVertex(s, c, v, kv))
+                    {
+                        closed = true;
+                        break;
+                    }
                     if (!s.open.empty() && kv > s.open.top().first)
                     {
                         push(s, c, kv);
@@ -1093,9 +1083,9 @@ namespace cablenav::planning
                 }
                 if (s.stopped)
                     return;
-                if (s.key[c] == inf && charts_[c]->P)
+                if (closed && charts_[c]->P)
                 {
-                    // closed: the polytope gives its storage slack back, the vertex keys go
+                    // the polytope gives its storage slack back, the vertex keys go
                     charts_[c]->P->compact();
                     std::vector<std::pair<std::uint32_t, double>>().swap(charts_[c]->vertexKeys);
                 }

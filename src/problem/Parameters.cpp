@@ -136,7 +136,7 @@ namespace cablenav::problem
                 case Scope::Atlas:
                     return hasAtlas(spec.space);
                 case Scope::OmplPlanners:
-                    return !spec.continuation() && spec.space != SpaceKind::PointwiseNaive;
+                    return spec.lazyConfirmable();
             }
             return true;
         }

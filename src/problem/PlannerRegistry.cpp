@@ -134,6 +134,11 @@ namespace cablenav::problem
         return planner == "atlas-astar" || planner == "atlas-gbf";
     }
 
+    bool PlannerSpec::lazyConfirmable() const
+    {
+        return !continuation() && space != SpaceKind::PointwiseNaive;
+    }
+
     std::string PlannerSpec::parameterOwner() const
     {
         return continuation() ? "continuation" : planner;

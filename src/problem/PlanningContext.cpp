@@ -236,9 +236,7 @@ namespace cablenav::problem
 
     bool PlanningContext::lazyConfirmation(const PlannerSpec &spec, const ParameterValues &values)
     {
-        // the table admits the parameter only where it applies; pointwise-naive keeps OMPL's discrete checks
-        return !spec.continuation() && spec.space != SpaceKind::PointwiseNaive &&
-               values.boolean("space.lazy_confirmation", true);
+        return spec.lazyConfirmable() && values.boolean("space.lazy_confirmation", true);
     }
 
     ob::PlannerPtr PlanningContext::allocatePlanner(const PlannerSpec &spec, const ParameterValues &values) const

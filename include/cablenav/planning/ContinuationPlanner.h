@@ -268,7 +268,9 @@ namespace cablenav::planning
         bool expandOne(int i, int &child, const std::size_t *vertex = nullptr);
         /// A*: the open vertex of chart c whose child would have the smallest g + h, and that key
         bool bestVertex(Search &s, int c, std::size_t &v, double &key);
-        bool psi(const Chart &c, const Eigen::VectorXd &s);
+        /// ψ_c(s) by Newton from d_ (x_c + Φ s); the point in x_ (const: its workspaces are mutable, so that a
+        /// query's membership test can run it too)
+        bool psi(const Chart &c, const Eigen::VectorXd &s) const;
         bool isOpen(int i) const;
         bool edgeValid(int c, std::size_t slot);
         void setEdgeState(int c, std::size_t slot, signed char state);
@@ -285,7 +287,7 @@ namespace cablenav::planning
         void wrap(Eigen::VectorXd &x) const;
         /// x lies in chart c: within its ball in tangent coordinates, and the chart's point there (ψ) is x
         bool inChart(int c, const Eigen::VectorXd &x) const;
-        /// ψ_c at the tangent coordinates of the difference d = x − x_c reaches x
+        /// ψ_c at the tangent coordinates of the difference d = x − x_c reaches x (uses ψ's workspaces d_, x_)
         bool chartPointIs(const Chart &c, const Eigen::VectorXd &d, const Eigen::VectorXd &x) const;
         int connectQueryState(const Eigen::VectorXd &x);
         std::vector<int> shortestPath(int from, int to) const;
@@ -353,21 +355,24 @@ namespace cablenav::planning
         // (not ColPivHouseholderQR<MatrixXd> / PartialPivLU<MatrixXd>: libompl.so exports its own Eigen 3.3
         // instances of those, whose layout differs from Eigen 3.4's; these types are not among its symbols)
         using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-        Eigen::VectorXd d_, s_, x_, F_, rhs_, plane_, g_;
-        Eigen::MatrixXd J_, basis_;
-        RowMatrix A_;
+        Eigen::VectorXd s_, plane_;
+        Eigen::MatrixXd basis_;
+        // ψ's workspaces
+        mutable Eigen::VectorXd d_, x_, F_, rhs_, g_;
+        mutable Eigen::MatrixXd J_;
+        mutable RowMatrix A_;
         mutable Eigen::MatrixXd Jc_, Q_;
         mutable Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
         mutable DiagonalBlockNullBasis banded_;  ///< the tangent basis of a Jacobian [A | D] (setDiagonalAuxiliaryBlock)
-        Eigen::PartialPivLU<RowMatrix> lu_;
+        mutable Eigen::PartialPivLU<RowMatrix> lu_;
         // J = [A | D] with D diagonal (setDiagonalAuxiliaryBlock): the block elimination's workspaces
         bool diagonalAux_ = false;
         using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 8>;
-        Eigen::VectorXd dinv_, dy_;
-        Eigen::MatrixXd W_;
-        Small S_;
-        Eigen::FullPivLU<Small> slu_;
-        /// D⁻¹ of a Jacobian of the form [A | D] (false: not of that form, or D nearly singular)
-        bool diagonalInverse(const Eigen::MatrixXd &J);
+        mutable Eigen::VectorXd dinv_, dy_;
+        mutable Eigen::MatrixXd W_;
+        mutable Small S_;
+        mutable Eigen::FullPivLU<Small> slu_;
+        /// D⁻¹ of a Jacobian of the form [A | D] into dinv_ (false: not of that form, or D nearly singular)
+        bool diagonalInverse(const Eigen::MatrixXd &J) const;
     };
 }  // namespace cablenav::planning

@@ -18,8 +18,11 @@ namespace cablenav::planning
     class DiagonalBlockNullBasis
     {
     public:
-        /// \brief basis (n × k) of null(J); false if J is not of full row rank m (a diagonal entry of R at or below
-        /// 1e-10 of the largest: the dense path's test) or not finite. Only the structure of J is assumed: the
+        /// the rank test of the tangent basis, dense or banded: a diagonal entry of R at or below this fraction of
+        /// the largest means J is not of full row rank
+        static constexpr double rankTolerance = 1e-10;
+
+        /// \brief basis (n × k) of null(J); false if J is not of full row rank m (rankTolerance) or not finite. Only the structure of J is assumed: the
         /// entries of its last m columns off the diagonal are not read.
         bool compute(const Eigen::MatrixXd &J, Eigen::MatrixXd &basis)
         {
@@ -64,7 +67,7 @@ namespace cablenav::planning
                 for (Eigen::Index j = i + 1; j < m; ++j)
                     reflect(i, k, M_.col(j));
             }
-            if (!(smallest > 1e-10 * largest))
+            if (!(smallest > rankTolerance * largest))
                 return false;
             // Q [0; I_k] = H_0 H_1 ... H_{m-1} [0; I_k]: the last reflection first
             basis.setZero(n, k);

@@ -160,8 +160,7 @@ namespace cablenav::planning
             bool found = false;
             for (const std::uint32_t u : alive_)
             {
-                const Slot &v = slots_[u];
-                if (v.used || !(v.norm > r + tol_))
+                if (!openSlot(slots_[u], r))
                     continue;
                 const double f = score(static_cast<std::size_t>(u));
                 if (!found || f < best)
@@ -233,6 +232,12 @@ namespace cablenav::planning
             bool used = false;
             bool lowRank = false;  ///< tight constraints of rank k - 1 only (linkNewFace tests its keys)
         };
+
+        /// a live slot is an open vertex: beyond the ball of radius r (by more than the tolerance), not used
+        bool openSlot(const Slot &v, double r) const
+        {
+            return !v.used && v.norm > r + tol_;
+        }
 
         struct HeapEntry
         {

@@ -34,6 +34,9 @@ namespace cablenav::problem
 
         /// \brief true for atlas-astar / atlas-gbf.
         bool continuation() const;
+        /// \brief An OMPL planner whose motions cablenav's staged validator checks (every space but
+        /// pointwise-naive, which keeps OMPL's discrete checks): the planners lazy confirmation wraps.
+        bool lazyConfirmable() const;
         /// \brief Owner name of the planner's parameters: "continuation" or the OMPL planner's name.
         std::string parameterOwner() const;
 
