@@ -272,6 +272,7 @@ namespace cablenav::planning
         shortcutScreens_.clear();
         shortcutChecks_.clear();
         maxRadius_ = 0;
+        edgeChecks_ = edgeConfirmations_ = edgesRefuted_ = 0;  // counted per atlas: a benchmark run's own
         message_.clear();
         infeasible_ = false;
         if (atlas_ != nullptr)

@@ -949,6 +949,26 @@ TEST(ContinuationLazyConfirmation, PathsAreMadeOfWholeCheckedMotionsWhateverTheS
         }
 }
 
+TEST(ContinuationLazyConfirmation, TheCountsOfWholeChecksStartAgainWithEachAtlas)
+{
+    // a benchmark clears the planner between runs and logs these counts per run: the second run of the same
+    // query on a fresh atlas must report what the first did, not the sum of both
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    problem::seedRandom(5);
+    problem::PlanningContext ctx(test::loadPaperProblem("robot1_qs2_qg"), "atlas-gbf", {{"precheck", "false"}});
+    std::size_t checks[2], confirmations[2];
+    for (int run = 0; run < 2; ++run)
+    {
+        ctx.setup()->getPlanner()->clear();
+        ASSERT_TRUE(problem::solve(ctx, 60).verified);
+        checks[run] = ctx.continuation()->edgeChecks();
+        confirmations[run] = ctx.continuation()->edgeConfirmations();
+    }
+    EXPECT_GT(confirmations[0], 0u) << "no whole check ran: the test is void";
+    EXPECT_EQ(checks[1], checks[0]);
+    EXPECT_EQ(confirmations[1], confirmations[0]);
+}
+
 TEST(PaperMultiQuery, ARepeatedQueryDoesNotCheckTheMotionsBetweenChartCentresAgain)
 {
     // smoothing's checks between two chart centres are kept with the atlas (the centres never move): the same

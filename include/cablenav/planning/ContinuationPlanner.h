@@ -200,7 +200,8 @@ namespace cablenav::planning
         /// getPlannerData(); the search itself does not pay for it. Idempotent.
         void registerCharts() const;
 
-        /// \brief Motion checks of graph edges done so far (lazy: only edges the search relaxed).
+        /// \brief Motion checks of graph edges done on the current atlas (lazy: only edges the search relaxed);
+        /// like the two counts below, it starts again at zero when clear() drops the atlas.
         std::size_t edgeChecks() const
         {
             return edgeChecks_;
