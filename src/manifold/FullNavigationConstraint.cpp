@@ -126,7 +126,7 @@ namespace cablenav::manifold
         if (!x.allFinite())
             return false;
         e.q = motion_.pose(x.head(m));
-        model::rotationWithDerivatives(model_->orientation(), e.q[3], e.q[4], e.q[5], e.R, e.DR);
+        model::rotationWithDerivatives(model_->orientation(), e.q[3], e.q[4], e.q[5], e.R, &e.DR);
         const Vec3 phat = e.q.head<3>() / L_;
         e.chat = phat + e.R * gHat_;
         for (int k = 0; k < 3; ++k)

@@ -44,7 +44,7 @@ namespace cablenav::manifold
                 return false;
         }
         const Pose q = checker_->motion().pose(y);
-        model::computeFeasibility(checker_->model(), q, data_);
+        model::computeFeasibility(checker_->model(), q, data_, model::Derivatives::None);
         // margins above the clearances (on the constrained spaces the barrier bounds say the same), and no contact
         // between platform, cables and obstacles when there is geometry
         return data_.feasible && (data_.margins - checker_->requiredMargins()).minCoeff() > 0 &&

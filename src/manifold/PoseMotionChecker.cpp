@@ -151,7 +151,7 @@ namespace cablenav::manifold
             for (int j = 1; j <= magic::motionProbeSamples; ++j)
             {
                 const double tj = t + (t1 - t) * j / magic::motionProbeSamples;
-                model::computeFeasibility(*model_, curve.at(tj), d);
+                model::computeFeasibility(*model_, curve.at(tj), d, model::Derivatives::None);
                 if (d.singular)
                     return fail(tj, -1);
                 for (int k = 0; k < 24; ++k)
@@ -183,7 +183,7 @@ namespace cablenav::manifold
             {
                 if (++samples > magic::motionCertifySamples)
                     return giveUp(t, p.t1);
-                model::computeFeasibility(*model_, curve.at(t), d);
+                model::computeFeasibility(*model_, curve.at(t), d, model::Derivatives::None);
                 if (d.singular)
                     return fail(t, -1);
                 double step = std::numeric_limits<double>::infinity();

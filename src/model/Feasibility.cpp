@@ -7,9 +7,16 @@
 
 namespace cablenav::model
 {
-    void computeKinematics(const HexapodModel &model, const Pose &q, HexapodData &data)
+    void computeKinematics(const HexapodModel &model, const Pose &q, HexapodData &data, Derivatives rotation)
     {
-        rotationWithDerivatives(model.orientation(), q[3], q[4], q[5], data.R, data.D_R);
+        if (rotation == Derivatives::Rotation)
+            rotationWithDerivatives(model.orientation(), q[3], q[4], q[5], data.R, &data.D_R);
+        else
+        {
+            rotationWithDerivatives(model.orientation(), q[3], q[4], q[5], data.R, nullptr);
+            for (Mat3 &D : data.D_R)
+                D.setConstant(std::numeric_limits<double>::quiet_NaN());  // not computed: no silent reuse
+        }
         const Vec3 p = q.head<3>();
         const auto &a = model.base();
         const auto &b = model.platform();
@@ -23,9 +30,9 @@ namespace cablenav::model
         }
     }
 
-    void computeFeasibility(const HexapodModel &model, const Pose &q, HexapodData &data)
+    void computeFeasibility(const HexapodModel &model, const Pose &q, HexapodData &data, Derivatives rotation)
     {
-        computeKinematics(model, q, data);
+        computeKinematics(model, q, data, rotation);
         const CableLimits &lim = model.limits();
 
         // wrench set in F1

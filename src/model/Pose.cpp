@@ -10,33 +10,37 @@ namespace cablenav::model
 {
     namespace
     {
-        Mat3 rotZ(double a)
+        /// cos and sin of an angle, computed once for an elementary rotation and its derivative
+        struct CosSin
         {
-            const double c = std::cos(a), s = std::sin(a);
+            double c, s;
+            explicit CosSin(double a) : c(std::cos(a)), s(std::sin(a))
+            {
+            }
+        };
+        Mat3 rotZ(const CosSin &a)
+        {
             Mat3 R;
-            R << c, -s, 0, s, c, 0, 0, 0, 1;
+            R << a.c, -a.s, 0, a.s, a.c, 0, 0, 0, 1;
             return R;
         }
-        Mat3 rotY(double a)
+        Mat3 rotY(const CosSin &a)
         {
-            const double c = std::cos(a), s = std::sin(a);
             Mat3 R;
-            R << c, 0, s, 0, 1, 0, -s, 0, c;
+            R << a.c, 0, a.s, 0, 1, 0, -a.s, 0, a.c;
             return R;
         }
         // derivatives of the elementary rotations with respect to their angle
-        Mat3 drotZ(double a)
+        Mat3 drotZ(const CosSin &a)
         {
-            const double c = std::cos(a), s = std::sin(a);
             Mat3 R;
-            R << -s, -c, 0, c, -s, 0, 0, 0, 0;
+            R << -a.s, -a.c, 0, a.c, -a.s, 0, 0, 0, 0;
             return R;
         }
-        Mat3 drotY(double a)
+        Mat3 drotY(const CosSin &a)
         {
-            const double c = std::cos(a), s = std::sin(a);
             Mat3 R;
-            R << -s, 0, c, 0, 0, 0, -c, 0, -s;
+            R << -a.s, 0, a.c, 0, 0, 0, -a.c, 0, -a.s;
             return R;
         }
     }  // namespace
@@ -58,22 +62,25 @@ namespace cablenav::model
     Mat3 rotation(Orientation o, double phi, double theta, double sigma)
     {
         const double third = o == Orientation::TiltTorsion ? sigma - phi : sigma;
-        return rotZ(phi) * rotY(theta) * rotZ(third);
+        return rotZ(CosSin(phi)) * rotY(CosSin(theta)) * rotZ(CosSin(third));
     }
 
     void rotationWithDerivatives(Orientation o, double phi, double theta, double sigma, Mat3 &R,
-                                 std::array<Mat3, 3> &D)
+                                 std::array<Mat3, 3> *D)
     {
         const double third = o == Orientation::TiltTorsion ? sigma - phi : sigma;
-        const Mat3 Z1 = rotZ(phi), Y = rotY(theta), Z2 = rotZ(third);
-        const Mat3 dZ1 = drotZ(phi), dY = drotY(theta), dZ2 = drotZ(third);
+        const CosSin a1(phi), a2(theta), a3(third);
+        const Mat3 Z1 = rotZ(a1), Y = rotY(a2), Z2 = rotZ(a3);
         const Mat3 YZ2 = Y * Z2;
         R = Z1 * YZ2;
-        D[0] = dZ1 * YZ2;
+        if (D == nullptr)
+            return;
+        const Mat3 dZ1 = drotZ(a1), dY = drotY(a2), dZ2 = drotZ(a3);
+        (*D)[0] = dZ1 * YZ2;
         if (o == Orientation::TiltTorsion)
-            D[0] -= Z1 * Y * dZ2;  // d(sigma - phi)/dphi = -1
-        D[1] = Z1 * dY * Z2;
-        D[2] = Z1 * Y * dZ2;
+            (*D)[0] -= Z1 * Y * dZ2;  // d(sigma - phi)/dphi = -1
+        (*D)[1] = Z1 * dY * Z2;
+        (*D)[2] = Z1 * Y * dZ2;
     }
 
     double wrapAngle(double a)

@@ -1,6 +1,7 @@
 // Model layer: kinematics, screw Jacobian, wrench transforms and the closed-form margins, against finite
 // differences, an independent formulation and the paper's facts.
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include <Eigen/Cholesky>
@@ -33,7 +34,7 @@ TEST(Rotation, DerivativesMatchFiniteDifferences)
             double ang[3] = {u(rng), std::abs(u(rng)), u(rng)};
             Mat3 R;
             std::array<Mat3, 3> D;
-            rotationWithDerivatives(o, ang[0], ang[1], ang[2], R, D);
+            rotationWithDerivatives(o, ang[0], ang[1], ang[2], R, &D);
             EXPECT_NEAR((R.transpose() * R - Mat3::Identity()).norm(), 0, 1e-12);
             EXPECT_NEAR(R.determinant(), 1, 1e-12);
             EXPECT_NEAR((R - rotation(o, ang[0], ang[1], ang[2])).norm(), 0, 1e-14);
@@ -182,6 +183,42 @@ TEST(Feasibility, DerivativesMatchCentralFiniteDifferences)
             }
         }
     }
+}
+
+TEST(Feasibility, WithoutTheRotationDerivativesEveryOtherFieldIsTheSameToTheLastBit)
+{
+    // the motion checks' samples and the validity checker skip dR/dangles: what they read must not change at all
+    // (verdicts and step sizes are compared with the margins), and D_R must not be silently stale
+    WrenchEllipsoid contact;
+    contact.center << 0.1, 0.2, -0.3, 3, 2, 1;
+    contact.shape = Mat6::Identity() * 50;
+    const HexapodModel general = generalHexapod(&contact);
+    const HexapodModel zyz(general.base(), general.platform(), general.limits(), Orientation::ZYZ, general.load(),
+                           general.loadPoint(), general.contact());
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+    HexapodData full, lean;
+    const Pose centre = (Pose() << 10, -20, 400, 0.3, 0.4, -0.2).finished();
+    for (const HexapodModel *m : {&general, &zyz})
+        for (int t = 0; t < 200; ++t)
+        {
+            Pose q = test::randomPoseNear(rng, centre, 80, 0.5);
+            if (t % 2)
+                q.tail<3>() << angle(rng), t % 4 == 1 ? 0.0 : angle(rng), angle(rng);  // θ = 0 and wide angles
+            computeFeasibility(*m, q, full, Derivatives::Rotation);
+            lean.D_R.fill(Mat3::Zero());
+            computeFeasibility(*m, q, lean, Derivatives::None);
+            auto same = [](const auto &a, const auto &b) { return std::memcmp(a.data(), b.data(), sizeof(a)) == 0; };
+            EXPECT_TRUE(same(full.R, lean.R)) << t;
+            EXPECT_TRUE(same(full.J, lean.J)) << t;
+            EXPECT_TRUE(same(full.margins, lean.margins)) << t;
+            EXPECT_TRUE(same(full.Jinv, lean.Jinv)) << t;
+            EXPECT_EQ(full.detJ, lean.detJ);
+            EXPECT_EQ(full.rcondJ, lean.rcondJ);
+            EXPECT_EQ(full.feasible, lean.feasible);
+            for (const Mat3 &D : lean.D_R)
+                EXPECT_TRUE(D.array().isNaN().all());
+        }
 }
 
 TEST(Feasibility, SingularJacobianIsInfeasibleNotNaN)

@@ -55,12 +55,23 @@ namespace cablenav::model
         return p + R * b - a;
     }
 
+    /// \brief Whether computeKinematics / computeFeasibility also compute the rotation's derivatives D_R, which
+    /// computeFeasibilityDerivatives and computeMarginRate need afterwards. Without them (a fifth of an
+    /// evaluation) D_R is NaN; every other field is the same to the last bit.
+    enum class Derivatives
+    {
+        Rotation,
+        None
+    };
+
     /// \brief Cable vectors, lengths, unit vectors, rotation (and its derivatives) and the screw Jacobian.
-    void computeKinematics(const HexapodModel &model, const Pose &q, HexapodData &data);
+    void computeKinematics(const HexapodModel &model, const Pose &q, HexapodData &data,
+                           Derivatives rotation = Derivatives::Rotation);
 
     /// \brief The closed-form wrench-feasibility evaluation of navigation-manifold.md §3 at q (calls
     /// computeKinematics). A singular J gives f0 = 0, v = +inf, tension margins -inf: never NaN.
-    void computeFeasibility(const HexapodModel &model, const Pose &q, HexapodData &data);
+    void computeFeasibility(const HexapodModel &model, const Pose &q, HexapodData &data,
+                            Derivatives rotation = Derivatives::Rotation);
 
     /// \brief After computeFeasibility at the same q: analytic derivatives Dq_l, Dq_f0, Dq_v, Dq_margins.
     /// Not meaningful when data.singular.

@@ -23,9 +23,10 @@ namespace cablenav::model
     /// \brief base_R_platform for the three angles (rad).
     Mat3 rotation(Orientation o, double phi, double theta, double sigma);
 
-    /// \brief Rotation and its partial derivatives with respect to phi, theta, sigma.
+    /// \brief Rotation and its partial derivatives with respect to phi, theta, sigma (none if D_angles_R is
+    /// null; R is the same to the last bit either way).
     void rotationWithDerivatives(Orientation o, double phi, double theta, double sigma, Mat3 &R,
-                                 std::array<Mat3, 3> &D_angles_R);
+                                 std::array<Mat3, 3> *D_angles_R);
 
     /// \brief Wrap an angle to [-pi, pi).
     double wrapAngle(double a);
