@@ -161,10 +161,22 @@ namespace cablenav::manifold
             fail(t, -1);
             r.undecided = true;
         };
+        // the width of the last piece walked to its end: a piece more than twice as wide is split before its
+        // enclosure is computed. Along one motion the widths that work change slowly, and a wider piece's
+        // enclosure tends to fail (an interval solve with J) or to be too loose to step with: a long motion is then
+        // not paid for with the inner nodes of a bisection tree.
+        double settled = 1.0;
         while (!stack.empty())
         {
             const Piece p = stack.back();
             stack.pop_back();
+            if (p.t1 - p.t0 > 2 * settled && p.depth < magic::motionCertifyDepth)
+            {
+                const double tm = 0.5 * p.t0 + 0.5 * p.t1;
+                stack.push_back({tm, p.t1, p.depth + 1});
+                stack.push_back({p.t0, tm, p.depth + 1});
+                continue;
+            }
             if (r.enclosures >= magic::motionCertifyEvaluations)
                 return giveUp(p.t0, p.t1);
             ++r.enclosures;
@@ -197,7 +209,10 @@ namespace cablenav::manifold
                         step = std::min(step, excess / -dlo[k]);
                 }
                 if (t + step >= p.t1)
+                {
+                    settled = p.t1 - p.t0;
                     break;
+                }
                 if (step < minStep)
                 {
                     // the bound of this piece is too loose for the margin left: narrower pieces from t on

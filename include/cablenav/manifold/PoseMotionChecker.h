@@ -21,8 +21,10 @@ namespace cablenav::manifold
         constexpr double motionMinStepFraction = 0.01;
         /// adaptive step: a margin decreasing at rate μ' may use at most this fraction of μ / |μ'|
         constexpr double motionSafetyFactor = 0.5;
-        /// most derivative enclosures the bounded-step stage of one motion check may spend (then: invalid)
-        constexpr std::size_t motionCertifyEvaluations = 64;
+        /// most derivative enclosures the bounded-step stage of one motion check may spend (then: invalid). It
+        /// bounds the work near a tangency (~6 ms); 64 left the long shortcuts of 3-D smoothing undecided, which
+        /// need 80-100 (docs/decisions.md, "The bounded-step walk's budget")
+        constexpr std::size_t motionCertifyEvaluations = 128;
         /// most samples of the bounded-step stage of one motion check (then: invalid)
         constexpr std::size_t motionCertifySamples = 4000;
         /// deepest bisection of one motion (pieces of 2⁻ᵈ of the motion)
