@@ -866,13 +866,13 @@ namespace
         bool checkMotion(const ompl::base::State *a, const ompl::base::State *b) const override
         {
             record(a, b);
-            return real_->checkMotion(a, b);
+            return counted(real_->checkMotion(a, b));
         }
         bool checkMotion(const ompl::base::State *a, const ompl::base::State *b,
                          std::pair<ompl::base::State *, double> &last) const override
         {
             record(a, b);
-            return real_->checkMotion(a, b, last);
+            return counted(real_->checkMotion(a, b, last));
         }
         bool screenMotion(const ompl::base::State *a, const ompl::base::State *b) const override
         {
@@ -881,12 +881,20 @@ namespace
         Verdict checkVerdict(const ompl::base::State *a, const ompl::base::State *b) const override
         {
             record(a, b);
-            return staged_->checkVerdict(a, b);
+            const Verdict v = staged_->checkVerdict(a, b);
+            counted(v == Verdict::Valid);
+            return v;
         }
-        /// the whole-checked motions (start and end states)
+        /// the whole-checked motions (start and end states), and how many of them failed
         mutable std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> motions;
+        mutable std::size_t failed = 0;
 
     private:
+        bool counted(bool valid) const
+        {
+            failed += valid ? 0 : 1;
+            return valid;
+        }
         void record(const ompl::base::State *a, const ompl::base::State *b) const
         {
             motions.emplace_back(*a->as<ob::ConstrainedStateSpace::StateType>(),
@@ -900,7 +908,7 @@ namespace
     struct LazyRun
     {
         problem::PlanResult result;
-        std::size_t confirmations = 0, refuted = 0, invalidSegments = 0, segments = 0;
+        std::size_t confirmations = 0, refuted = 0, invalidSegments = 0, segments = 0, failedWholeChecks = 0;
     };
 
     LazyRun planWithOptimisticScreen(const std::string &name, const std::string &spec, bool smoothing)
@@ -913,9 +921,11 @@ namespace
         const auto si = ctx.spaceInformation();
         const auto real = si->getMotionValidator();
         EXPECT_NE(dynamic_cast<const manifold::StagedMotionValidator *>(real.get()), nullptr);
-        si->setMotionValidator(std::make_shared<RecordingValidator>(si, real, true));
+        const auto recording = std::make_shared<RecordingValidator>(si, real, true);
+        si->setMotionValidator(recording);
         LazyRun run;
         run.result = problem::solve(ctx, 300.0);
+        run.failedWholeChecks = recording->failed;
         run.confirmations = ctx.continuation()->edgeConfirmations();
         run.refuted = ctx.continuation()->edgesRefuted();
         // every motion of the returned path, checked again by the context's own validator
@@ -944,8 +954,15 @@ TEST(ContinuationLazyConfirmation, PathsAreMadeOfWholeCheckedMotionsWhateverTheS
             EXPECT_TRUE(run.result.verified) << what;
             EXPECT_GT(run.segments, 0u);
             EXPECT_EQ(run.invalidSegments, 0u) << what << ": motions of the returned path fail the whole check";
-            EXPECT_GT(run.refuted, 0u) << what << ": the screen let no invalid edge through; the test is void";
+            // the screen let motions through that the whole check rejects (else the test is void): without
+            // smoothing, edges of candidate paths, refuted and searched around; with it, shortcuts, or edges
+            EXPECT_GT(run.failedWholeChecks, 0u) << what << ": the whole check rejected nothing; the test is void";
+            if (!smoothing)
+            {
+                EXPECT_GT(run.refuted, 0u) << what << ": the screen let no invalid edge through; the test is void";
+            }
             EXPECT_LE(run.refuted, run.confirmations);
+            EXPECT_LE(run.refuted, run.failedWholeChecks);
         }
 }
 
