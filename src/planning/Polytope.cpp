@@ -565,26 +565,28 @@ namespace cablenav::planning
         s.lowRank = rank(tightOf(s), s.numTight) < static_cast<int>(k_);
     }
 
-    bool Polytope::fullRank(const std::uint32_t *halfspaces) const
+    namespace
     {
-        // Gaussian elimination with partial pivoting on the k x k matrix of unit normals: pivots far above the rank
-        // threshold show rank k at once (the usual case); otherwise the singular values decide
-        double m[20 * 20];
-        const unsigned int k = k_;
-        for (unsigned int i = 0; i < k; ++i)
-            std::copy(normals_.data() + std::size_t(halfspaces[i]) * k, normals_.data() + std::size_t(halfspaces[i]) * k + k,
-                      m + i * k);
-        bool clear = true;
-        for (unsigned int c = 0; c < k && clear; ++c)
+        /// The elimination screen of Polytope::fullRank on the k x k matrix of the unit normals of the given
+        /// halfspaces: false as soon as a pivot is below screenPivot. K > 0 fixes k at compile time (unrolled
+        /// loops, the same operations in the same order: the same answer to the last bit); K = 0 reads k.
+        template <unsigned int K>
+        bool eliminationClear(const double *normals, const std::uint32_t *halfspaces, unsigned int k)
         {
-            unsigned int piv = c;
-            for (unsigned int r = c + 1; r < k; ++r)
-                if (std::abs(m[r * k + c]) > std::abs(m[piv * k + c]))
-                    piv = r;
-            if (std::abs(m[piv * k + c]) < screenPivot)
-                clear = false;
-            else
+            if constexpr (K > 0)
+                k = K;
+            double m[20 * 20];
+            for (unsigned int i = 0; i < k; ++i)
+                std::copy(normals + std::size_t(halfspaces[i]) * k, normals + std::size_t(halfspaces[i]) * k + k,
+                          m + i * k);
+            for (unsigned int c = 0; c < k; ++c)
             {
+                unsigned int piv = c;
+                for (unsigned int r = c + 1; r < k; ++r)
+                    if (std::abs(m[r * k + c]) > std::abs(m[piv * k + c]))
+                        piv = r;
+                if (std::abs(m[piv * k + c]) < screenPivot)
+                    return false;
                 if (piv != c)
                     std::swap_ranges(m + c * k, m + c * k + k, m + piv * k);
                 for (unsigned int r = c + 1; r < k; ++r)
@@ -594,8 +596,25 @@ namespace cablenav::planning
                         m[r * k + j] -= f * m[c * k + j];
                 }
             }
+            return true;
         }
-        return clear || rank(halfspaces, k) == static_cast<int>(k);
+    }  // namespace
+
+    bool Polytope::fullRank(const std::uint32_t *halfspaces) const
+    {
+        // Gaussian elimination with partial pivoting on the k x k matrix of unit normals: pivots far above the rank
+        // threshold show rank k at once (the usual case); otherwise the singular values decide. Called for every
+        // new vertex: the dimensions of the planner's charts get unrolled loops.
+        const double *n = normals_.data();
+        bool clear;
+        switch (k_)
+        {
+        case 2: clear = eliminationClear<2>(n, halfspaces, k_); break;
+        case 3: clear = eliminationClear<3>(n, halfspaces, k_); break;
+        case 6: clear = eliminationClear<6>(n, halfspaces, k_); break;
+        default: clear = eliminationClear<0>(n, halfspaces, k_); break;
+        }
+        return clear || rank(halfspaces, k_) == static_cast<int>(k_);
     }
 
     std::size_t Polytope::startVertex()
