@@ -7,6 +7,7 @@
 #include "TestUtil.h"
 #include "cablenav/manifold/PoseMotionChecker.h"
 #include "cablenav/model/Feasibility.h"
+#include "cablenav/model/MarginEnclosure.h"
 #include "cablenav/model/SegmentCertifier.h"
 #include "cablenav/problem/Planning.h"
 #include "cablenav/problem/PlanningContext.h"
@@ -178,6 +179,109 @@ TEST(SegmentCertifier, EnclosureContainsDenseSamplesZyzAndContact)
             const Pose b = test::randomPoseNear(rng, a, 10, 0.2);
             expectEnclosuresContainSamples(m, a, b, 6, 10);
         }
+}
+
+namespace
+{
+    /// the general robot with a diagonal load shape (6 different numbers) and, if asked, a diagonal contact
+    std::shared_ptr<const model::HexapodModel> diagonalShapes(bool contact, double uniform = 0)
+    {
+        const auto g = generalRobot();
+        model::WrenchEllipsoid load = g->load();
+        Vec6 diag;
+        diag << 9e3, 1.2e4, 1.1e4, 2e6, 3e6, 2.5e6;
+        load.shape = uniform > 0 ? Mat6(uniform * Mat6::Identity()) : Mat6(diag.asDiagonal());
+        std::optional<model::WrenchEllipsoid> c;
+        if (contact)
+        {
+            c = someContact();
+            Vec6 cd;
+            cd << 30, 25, 40, 35, 30, 28;
+            c->shape = cd.asDiagonal();
+        }
+        return std::make_shared<model::HexapodModel>(g->base(), g->platform(), g->limits(), g->orientation(), load,
+                                                     g->loadPoint(), c);
+    }
+}  // namespace
+
+TEST(SegmentCertifier, EnclosureContainsDenseSamplesDiagonalShapes)
+{
+    // shapes given as 1 or 6 numbers take the diagonal quadratic form: the enclosures still hold every sample
+    const Pose q0 = generalStart(*generalRobot());
+    std::mt19937 rng(13);
+    for (const auto &m : {diagonalShapes(false), diagonalShapes(true), diagonalShapes(false, 1e4),
+                          withOrientation(*diagonalShapes(true), model::Orientation::ZYZ)})
+        for (int rep = 0; rep < 3; ++rep)
+        {
+            const Pose a = test::randomPoseNear(rng, q0, 10, 0.2);
+            const Pose b = test::randomPoseNear(rng, a, 10, 0.2);
+            expectEnclosuresContainSamples(m, a, b, 6, 10);
+        }
+}
+
+TEST(MarginEnclosure, ADiagonalShapeGivesTheEnclosuresOfTheFullSolveWithoutItsZeroProducts)
+{
+    // a diagonal E (and Ec) is inverted exactly and its quadratic forms have only their squares; the full
+    // interval solve and all 36 products, on the same model, enclose the same margins: the bounds agree to
+    // rounding, and the diagonal ones are never the looser by more than that
+    for (const bool contact : {false, true})
+    {
+        const auto m = diagonalShapes(contact);
+        model::MarginEnclosureModel<Interval> diag;
+        ASSERT_TRUE(model::makeMarginEnclosureModel(*m, diag));
+        EXPECT_TRUE(diag.loadShapeDiagonal);
+        EXPECT_TRUE(diag.contactShapeDiagonal);
+        model::MarginEnclosureModel<Interval> full = diag;
+        full.loadShapeDiagonal = full.contactShapeDiagonal = false;
+        std::array<Interval, 36> E;
+        for (int k = 0; k < 36; ++k)
+            E[k] = Interval(m->load().shape(k / 6, k % 6));
+        ASSERT_TRUE(model::encloseInverse(E, full.loadShapeInverse));
+        if (contact)
+        {
+            for (int k = 0; k < 36; ++k)
+                E[k] = Interval(m->contact()->shape(k / 6, k % 6));
+            ASSERT_TRUE(model::encloseInverse(E, full.contactShapeInverse));
+        }
+        const Pose q0 = generalStart(*generalRobot());
+        std::mt19937 rng(17);
+        int compared = 0;
+        for (int rep = 0; rep < 20; ++rep)
+        {
+            const Pose a = test::randomPoseNear(rng, q0, 10, 0.2);
+            const Pose d = test::randomPoseNear(rng, a, 10, 0.2) - a;
+            const model::PoseSegment seg(a, d);
+            std::array<model::DualInterval, 6> q;
+            seg.enclose(model::DualInterval(Interval(0.25, 0.26), Interval(1.0)), q);
+            std::array<model::DualInterval, 24> muDiag, muFull;
+            const bool solved = model::encloseMargins(diag, q, muDiag);
+            ASSERT_EQ(solved, model::encloseMargins(full, q, muFull));
+            if (!solved)
+                continue;
+            for (int k = 12; k < 24; ++k)
+            {
+                const Interval *pd[2] = {&muDiag[k].v, &muDiag[k].d}, *pf[2] = {&muFull[k].v, &muFull[k].d};
+                for (int part = 0; part < 2; ++part)
+                {
+                    const bool finite = std::isfinite(pf[part]->lower()) && std::isfinite(pf[part]->upper());
+                    EXPECT_EQ(finite, std::isfinite(pd[part]->lower()) && std::isfinite(pd[part]->upper()));
+                    if (!finite)
+                        continue;
+                    const double tol = 1e-10 * (1 + std::abs(pf[part]->lower()) + std::abs(pf[part]->upper()));
+                    EXPECT_NEAR(pd[part]->lower(), pf[part]->lower(), tol) << "margin " << k << " part " << part;
+                    EXPECT_NEAR(pd[part]->upper(), pf[part]->upper(), tol) << "margin " << k << " part " << part;
+                    EXPECT_GE(pd[part]->lower(), pf[part]->lower() - tol);
+                    EXPECT_LE(pd[part]->upper(), pf[part]->upper() + tol);
+                    ++compared;
+                }
+            }
+        }
+        EXPECT_GT(compared, 200);
+    }
+    // a full E keeps the full solve and every product
+    model::MarginEnclosureModel<Interval> general;
+    ASSERT_TRUE(model::makeMarginEnclosureModel(*generalRobot(), general));
+    EXPECT_FALSE(general.loadShapeDiagonal);
 }
 
 TEST(SegmentCertifier, CertifiedSegmentsAgreeWithDenseSamplesAndRefutationsAreReal)

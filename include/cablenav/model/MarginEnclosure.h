@@ -31,6 +31,10 @@ namespace cablenav::model
         CableLimits limits;
         std::array<C, 36> loadShapeInverse;     ///< E3⁻¹, row-major
         std::array<C, 36> contactShapeInverse;  ///< Ec⁻¹, row-major (zero without contact)
+        /// E3 (Ec) has exact zeros off its diagonal (a shape given as 1 or 6 numbers): its inverse is the diagonal
+        /// of enclosures of 1 / E_jj, and the quadratic forms y E⁻¹ yᵀ have only their six squares
+        bool loadShapeDiagonal = false;
+        bool contactShapeDiagonal = false;
     };
 
     /// \brief Enclosure of A⁻¹ for every A in the interval matrix (row-major): preconditioned by the double
@@ -123,19 +127,37 @@ namespace cablenav::model
         m.orientation = model.orientation();
         m.limits = model.limits();
         m.contact = model.contact().has_value();
-        std::array<C, 36> E;
-        for (int k = 0; k < 36; ++k)
-            E[k] = C(model.load().shape(k / 6, k % 6));
-        if (!encloseInverse(E, m.loadShapeInverse))
+        // E⁻¹ of a symmetric shape: a diagonal one exactly (1 / E_jj, each an operation with outward rounding, the
+        // rest exact zeros), any other by the interval solve
+        auto inverse = [](const Mat6 &shape, std::array<C, 36> &inv, bool &diagonal) {
+            diagonal = (shape.array() == Mat6(shape.diagonal().asDiagonal()).array()).all();
+            if (!diagonal)
+            {
+                std::array<C, 36> E;
+                for (int k = 0; k < 36; ++k)
+                    E[k] = C(shape(k / 6, k % 6));
+                return encloseInverse(E, inv);
+            }
+            for (int k = 0; k < 36; ++k)
+                inv[k] = C(0.0);
+            for (int j = 0; j < 6; ++j)
+            {
+                const C e(shape(j, j));
+                if (containsZeroOrInvalid(e))
+                    return false;
+                inv[7 * j] = C(1.0) / e;
+            }
+            return true;
+        };
+        if (!inverse(model.load().shape, m.loadShapeInverse, m.loadShapeDiagonal))
             return false;
         for (auto &x : m.contactShapeInverse)
             x = C(0.0);
+        m.contactShapeDiagonal = true;
         if (m.contact)
         {
             m.contactCenter = model.contact()->center;
-            for (int k = 0; k < 36; ++k)
-                E[k] = C(model.contact()->shape(k / 6, k % 6));
-            if (!encloseInverse(E, m.contactShapeInverse))
+            if (!inverse(model.contact()->shape, m.contactShapeInverse, m.contactShapeDiagonal))
                 return false;
         }
         return true;
@@ -143,13 +165,17 @@ namespace cablenav::model
 
     namespace detail
     {
-        /// y E yᵀ for symmetric E, from its upper triangle, squares on the diagonal (tighter than y_j y_j)
+        /// y E yᵀ for symmetric E, from its upper triangle, squares on the diagonal (tighter than y_j y_j); a
+        /// diagonal E (exact zeros off the diagonal) has only the squares: the products with its zeros are skipped
+        /// (they were the bulk of an enclosure's operations for the shapes given as 1 or 6 numbers)
         template <class S, class C>
-        S quadraticForm(const std::array<S, 6> &y, const std::array<C, 36> &E)
+        S quadraticForm(const std::array<S, 6> &y, const std::array<C, 36> &E, bool diagonal)
         {
             S s = sqr(y[0]) * E[0];
             for (int j = 1; j < 6; ++j)
                 s += sqr(y[j]) * E[7 * j];
+            if (diagonal)
+                return s;
             for (int j = 0; j < 6; ++j)
                 for (int k = j + 1; k < 6; ++k)
                     s += 2.0 * ((y[j] * y[k]) * E[6 * j + k]);
@@ -218,11 +244,11 @@ namespace cablenav::model
             // (J⁻¹ E⁻¹ J⁻ᵀ)_ii = y E3⁻¹ yᵀ with y = r T, T = [I 0; [c]× I]: y_f = r_f + r_m × c, y_m = r_m
             std::array<S, 6> y = {r[0] + (r[4] * c[2] - r[5] * c[1]), r[1] + (r[5] * c[0] - r[3] * c[2]),
                                   r[2] + (r[3] * c[1] - r[4] * c[0]), r[3], r[4], r[5]};
-            S s = detail::quadraticForm(y, m.loadShapeInverse);
+            S s = detail::quadraticForm(y, m.loadShapeInverse, m.loadShapeDiagonal);
             if (m.contact)
             {
                 const std::array<S, 6> rr = {r[0], r[1], r[2], r[3], r[4], r[5]};
-                s += detail::quadraticForm(rr, m.contactShapeInverse);
+                s += detail::quadraticForm(rr, m.contactShapeInverse, m.contactShapeDiagonal);
             }
             const S v = sqrtNonNegative(s * factor);
             mu[12 + i] = (f0 - v) - m.limits.tensionLo[i];
