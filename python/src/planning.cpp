@@ -79,6 +79,10 @@ namespace cablenav::python
             .def_ro("open", &ContinuationPlanner::ChartInfo::open,
                     "Some polytope vertex outside the ball and not used up.")
             .def_ro("edges", &ContinuationPlanner::ChartInfo::edges, "Indices of the neighbours in the atlas graph.")
+            .def_ro("parent", &ContinuationPlanner::ChartInfo::parent,
+                    "The chart it was expanded from (-1: a start, goal or query chart).")
+            .def_ro("initial_radius", &ContinuationPlanner::ChartInfo::initialRadius,
+                    "r_i when the chart was made (it only shrinks afterwards).")
             .def("__repr__", [](const ContinuationPlanner::ChartInfo &c) {
                 return "ChartInfo(centre=" + fmtVec(c.centre) + ", radius=" + fmt(c.radius) +
                        ", open=" + (c.open ? "True" : "False") + ", frontier=" + (c.frontier ? "True" : "False") +

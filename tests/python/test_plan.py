@@ -180,6 +180,12 @@ def test_planner_atlas_table(robot1):
     assert len(a) == n and a.centres.shape == (n, 6) and a.y.shape == (n, 2) and a.ambient.shape == (n, 26)
     assert a.radius.shape == (n,) and (a.radius > 0).all() and (a.radius <= 0.1 + 1e-12).all()
     assert a.open.dtype == bool and a.frontier.dtype == bool and not (a.open & a.frontier).any()
+    # each chart's parent was made before it (the start chart has none), and a radius only ever shrinks
+    infos = [pl.context.chart_info(i) for i in range(n)]
+    assert infos[0].parent == -1 and all(0 <= c.parent < i for i, c in enumerate(infos) if i > 0 and c.parent >= 0)
+    assert sum(c.parent >= 0 for c in infos) >= n - 2  # all but the start and goal charts were expanded from one
+    assert all(c.radius <= c.initial_radius <= 0.1 + 1e-12 for c in infos)
+    assert any(c.radius < c.initial_radius for c in infos)  # Robot 1's atlas has charts that shrank
     assert a.plane_names == ("phi", "theta") and a.plane.shape == (n, 2)
     np.testing.assert_allclose(a.plane, a.y)  # the slice's motion coordinates are phi, theta
     # centres on the slice, wrapped, on the manifold
