@@ -30,6 +30,30 @@ namespace cablenav::model
         }
     }
 
+    namespace
+    {
+        /// A⁻¹ from the LU of A (P A = L U) by substitution, in fixed sizes: Eigen's inverse() of a 6 × 6 LU runs
+        /// its blocked triangular-matrix kernels, which cost more than the factorization
+        Mat6 inverseFromLu(const Eigen::PartialPivLU<Mat6> &lu)
+        {
+            const Mat6 &f = lu.matrixLU();
+            Mat6 x = lu.permutationP() * Mat6::Identity();
+            for (int j = 0; j < 6; ++j)
+            {
+                for (int i = 1; i < 6; ++i)  // L (unit diagonal)
+                    for (int k = 0; k < i; ++k)
+                        x(i, j) -= f(i, k) * x(k, j);
+                for (int i = 5; i >= 0; --i)  // U
+                {
+                    for (int k = i + 1; k < 6; ++k)
+                        x(i, j) -= f(i, k) * x(k, j);
+                    x(i, j) /= f(i, i);
+                }
+            }
+            return x;
+        }
+    }  // namespace
+
     void computeFeasibility(const HexapodModel &model, const Pose &q, HexapodData &data, Derivatives rotation)
     {
         computeKinematics(model, q, data, rotation);
@@ -38,12 +62,17 @@ namespace cablenav::model
         // wrench set in F1
         data.c = q.head<3>() + data.R * model.loadPoint();
         data.w0 = wrenchToBase(model.load().center, data.c);  // Eq. 20
-        data.Einv = shapeInverseToBase(model.loadShapeInverse(), data.c);
         if (model.contact())
-        {
             data.w0 += model.contact()->center;  // Eq. 22
-            data.Einv = minkowskiBoundInverse(data.Einv, model.contactShapeInverse());
+        if (rotation == Derivatives::Rotation)
+        {
+            // E⁻¹ in F1, for the derivatives only (the margins below take the quadratic forms in F3)
+            data.Einv = shapeInverseToBase(model.loadShapeInverse(), data.c);
+            if (model.contact())
+                data.Einv = minkowskiBoundInverse(data.Einv, model.contactShapeInverse());
         }
+        else
+            data.Einv.setConstant(std::numeric_limits<double>::quiet_NaN());
 
         data.margins.segment<6>(0) = data.l - lim.lengthLo;
         data.margins.segment<6>(6) = lim.lengthHi - data.l;
@@ -57,7 +86,7 @@ namespace cablenav::model
         // the reciprocal condition number in the 1-norm, 1 / (|Js|_1 |Js⁻¹|_1), from the inverse every feasible
         // pose needs anyway: exact, and cheaper than LU's rcond() estimate (a lower bound of |Js⁻¹|_1 by repeated
         // solves, 6 % of a search's samples)
-        const Mat6 JsInv = data.lu.inverse();
+        const Mat6 JsInv = inverseFromLu(data.lu);
         const double normJs = Js.cwiseAbs().colwise().sum().maxCoeff();
         const double normInv = JsInv.cwiseAbs().colwise().sum().maxCoeff();
         data.rcondJ = normJs > 0 && normInv > 0 && std::isfinite(normInv) ? 1.0 / (normJs * normInv) : 0.0;
@@ -80,9 +109,20 @@ namespace cablenav::model
             data.Jinv = JsInv;
             data.Jinv.rightCols<3>() /= L;
             data.f0 = data.Jinv * data.w0;
-            const Mat6 JE = data.Jinv * data.Einv;
+            // v_i² = r E⁻¹ rᵀ (r: row i of J⁻¹) with E⁻¹ = T E3⁻¹ Tᵀ, T = [I 0; [c]× I] (Eq. 21): = y E3⁻¹ yᵀ with
+            // y = r T = (r_f + r_m × c, r_m), and with a contact 2 (y E3⁻¹ yᵀ + r Ec⁻¹ rᵀ) (Eq. 23): the same as
+            // the margin enclosures, without forming E⁻¹ in F1 and J⁻¹ E⁻¹ (a third of an evaluation)
+            const Mat6 &E3 = model.loadShapeInverse();
             for (int i = 0; i < 6; ++i)
-                data.v[i] = std::sqrt(std::max(0.0, JE.row(i).dot(data.Jinv.row(i))));
+            {
+                const Vec6 r = data.Jinv.row(i).transpose();
+                Vec6 y = r;
+                y.head<3>() += Vec3(r.tail<3>()).cross(data.c);
+                double s2 = y.dot(E3 * y);
+                if (model.contact())
+                    s2 = 2.0 * (s2 + r.dot(model.contactShapeInverse() * r));
+                data.v[i] = std::sqrt(std::max(0.0, s2));
+            }
             data.fmin = data.f0 - data.v;
             data.fmax = data.f0 + data.v;
             data.margins.segment<6>(12) = data.fmin - lim.tensionLo;

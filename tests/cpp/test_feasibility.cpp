@@ -185,7 +185,7 @@ TEST(Feasibility, DerivativesMatchCentralFiniteDifferences)
     }
 }
 
-TEST(Feasibility, WithoutTheRotationDerivativesEveryOtherFieldIsTheSameToTheLastBit)
+TEST(Feasibility, WithoutTheDerivativesEveryOtherFieldIsTheSameToTheLastBit)
 {
     // the motion checks' samples and the validity checker skip dR/dangles: what they read must not change at all
     // (verdicts and step sizes are compared with the margins), and D_R must not be silently stale
@@ -207,6 +207,7 @@ TEST(Feasibility, WithoutTheRotationDerivativesEveryOtherFieldIsTheSameToTheLast
                 q.tail<3>() << angle(rng), t % 4 == 1 ? 0.0 : angle(rng), angle(rng);  // θ = 0 and wide angles
             computeFeasibility(*m, q, full, Derivatives::Rotation);
             lean.D_R.fill(Mat3::Zero());
+            lean.Einv.setZero();
             computeFeasibility(*m, q, lean, Derivatives::None);
             auto same = [](const auto &a, const auto &b) { return std::memcmp(a.data(), b.data(), sizeof(a)) == 0; };
             EXPECT_TRUE(same(full.R, lean.R)) << t;
@@ -216,8 +217,11 @@ TEST(Feasibility, WithoutTheRotationDerivativesEveryOtherFieldIsTheSameToTheLast
             EXPECT_EQ(full.detJ, lean.detJ);
             EXPECT_EQ(full.rcondJ, lean.rcondJ);
             EXPECT_EQ(full.feasible, lean.feasible);
+            EXPECT_TRUE(same(full.v, lean.v)) << t;
+            EXPECT_TRUE(same(full.f0, lean.f0)) << t;
             for (const Mat3 &D : lean.D_R)
                 EXPECT_TRUE(D.array().isNaN().all());
+            EXPECT_TRUE(lean.Einv.array().isNaN().all());
         }
 }
 

@@ -32,7 +32,7 @@ namespace cablenav::model
         Eigen::PartialPivLU<Mat6> lu;  ///< of J with its moment rows divided by the characteristic length
         Vec3 c;                    ///< load point in F1, p + R g
         Vec6 w0;                   ///< wrench ellipsoid centre in F1 (Eq. 20; plus contact, Eq. 22)
-        Mat6 Einv;                 ///< inverse shape in F1 (Eq. 21; Minkowski bound, Eq. 23)
+        Mat6 Einv;                 ///< inverse shape in F1 (Eq. 21; Minkowski bound, Eq. 23); NaN with Derivatives::None
         Mat6 Jinv;                 ///< J⁻¹
         Vec6 f0;                   ///< J⁻¹ w0
         Vec6 v;                    ///< v_ii = sqrt((J⁻¹ E⁻¹ J⁻ᵀ)_ii)
@@ -55,9 +55,9 @@ namespace cablenav::model
         return p + R * b - a;
     }
 
-    /// \brief Whether computeKinematics / computeFeasibility also compute the rotation's derivatives D_R, which
-    /// computeFeasibilityDerivatives and computeMarginRate need afterwards. Without them (a fifth of an
-    /// evaluation) D_R is NaN; every other field is the same to the last bit.
+    /// \brief Whether computeKinematics / computeFeasibility also compute what computeFeasibilityDerivatives and
+    /// computeMarginRate need afterwards: the rotation's derivatives D_R and E⁻¹ in F1. Without them D_R and Einv
+    /// are NaN; every other field is the same to the last bit.
     enum class Derivatives
     {
         Rotation,
