@@ -57,10 +57,10 @@ namespace cablenav::planning
     /// one neighbour of a chart (overlapping balls): a graph edge once its motion is checked and valid
     struct Neighbour
     {
-        int id;
         double cost;       ///< step cost of the edge, NaN until needed
+        double rLinked;    ///< the other chart's radius when the two were linked (its plane in a pending polytope)
+        int id;
         signed char state; ///< EdgeState
-
     };
 
     struct ContinuationPlanner::Chart
@@ -70,7 +70,8 @@ namespace cablenav::planning
         double r = 0;                      ///< radius
         double initialRadius = 0;          ///< radius when made
         int parent = -1;                   ///< the chart it was expanded from (-1: start, goal, query)
-        std::unique_ptr<Polytope> P;       ///< null for frontier charts
+        std::unique_ptr<Polytope> P;       ///< null for frontier charts, and for interior ones until first needed
+        bool pending = false;              ///< interior chart whose polytope is not built yet (buildPolytope)
         bool frontier = false;             ///< invalid centre (or no tangent basis): never expanded
         bool numericFailure = false;       ///< valid centre but no tangent basis: a proof cannot rely on it
         unsigned int givenUp = 0;          ///< polytope vertices abandoned at the minimum radius
@@ -156,6 +157,8 @@ namespace cablenav::planning
                            &ContinuationPlanner::getLazyConfirmation, "0,1");
         declareParam<bool>("partial_expansion", this, &ContinuationPlanner::setPartialExpansion,
                            &ContinuationPlanner::getPartialExpansion, "0,1");
+        declareParam<bool>("lazy_polytopes", this, &ContinuationPlanner::setLazyPolytopes,
+                           &ContinuationPlanner::getLazyPolytopes, "0,1");
 
         // index -1 is the query point query_ (findChart)
         nn_.setDistanceFunction([this](const int &a, const int &b) {
@@ -425,7 +428,7 @@ namespace cablenav::planning
             {
                 if (basis != nullptr)
                     ch->phi = *basis;
-                ch->P = std::make_unique<Polytope>(k_, magic::boxFactor * ch->r);
+                ch->pending = true;  // the polytope is built when the chart is first looked at (buildPolytope)
             }
             else
             {
@@ -439,7 +442,28 @@ namespace cablenav::planning
         maxRadius_ = std::max(maxRadius_, charts_[j]->r);
         clipWithNeighbours(j);
         nn_.add(j);
+        if (!lazyPolytopes_)
+            buildPolytope(*charts_[j]);
         return j;
+    }
+
+    void ContinuationPlanner::buildPolytope(Chart &c) const
+    {
+        // the box, clipped by the plane towards every neighbour in the order they came (those there when the chart
+        // was made, then those made later), each with the radius it had then: the same clips in the same order as
+        // if each had been made when its neighbour appeared, so the same polytope to the last bit and the same
+        // atlas (a pending chart has never been expanded, so its own radius has not changed). A chart the search
+        // never looks at (the charts made but never popped) never pays for it.
+        if (!c.pending)
+            return;
+        c.pending = false;
+        c.P = std::make_unique<Polytope>(k_, magic::boxFactor * c.r);
+        for (const Neighbour &e : c.nbrs)
+        {
+            const Chart &ck = *charts_[e.id];
+            differenceInto(c.x, ck.x, d_);
+            clipTowards(c, d_, false, e.rLinked, e.id);
+        }
     }
 
     void ContinuationPlanner::clipWithNeighbours(int j)
@@ -460,8 +484,8 @@ namespace cablenav::planning
             // the edge is checked when the search first relaxes it; a frontier end is never an edge
             const signed char state = (cj.frontier || ck.frontier) ? -1 : 0;
             const double nan = std::numeric_limits<double>::quiet_NaN();
-            cj.nbrs.push_back({k, nan, state});
-            ck.nbrs.push_back({j, nan, state});
+            cj.nbrs.push_back({nan, ck.r, k, state});
+            ck.nbrs.push_back({nan, cj.r, j, state});
             if (cj.P)
                 clipTowards(cj, d_, false, ck.r, k);
             if (ck.P)
@@ -469,7 +493,8 @@ namespace cablenav::planning
         }
     }
 
-    void ContinuationPlanner::clipTowards(Chart &c, const Eigen::VectorXd &d, bool reversed, double rOther, int id)
+    void ContinuationPlanner::clipTowards(Chart &c, const Eigen::VectorXd &d, bool reversed, double rOther,
+                                          int id) const
     {
         // the plane between c's ball and the other chart's, in c's tangent space: s·x <= (|s|² + r_c² − r_o²) / 2 with
         // s = Φ_cᵀ d, d the ambient difference from c's centre to the other's (reversed: d points the other way)
@@ -562,7 +587,8 @@ namespace cablenav::planning
 
     bool ContinuationPlanner::isOpen(int i) const
     {
-        const Chart &c = *charts_[i];
+        Chart &c = *charts_[i];
+        buildPolytope(c);
         std::size_t v;
         return c.P && c.P->findOpenVertex(c.r, v);
     }
@@ -570,6 +596,7 @@ namespace cablenav::planning
     bool ContinuationPlanner::bestVertex(Search &s, int c, std::size_t &v, double &key)
     {
         Chart &ch = *charts_[c];
+        buildPolytope(ch);
         if (!ch.P)
             return false;
         // the child of vertex u is made near p = x_c + Φ r u/|u|: its key is about g(c) + cost(x_c, p) + h(p), which
@@ -608,6 +635,7 @@ namespace cablenav::planning
     {
         child = -1;
         Chart &c = *charts_[i];
+        buildPolytope(c);
         if (!c.P)
             return false;
         std::size_t v;
@@ -1381,10 +1409,17 @@ namespace cablenav::planning
         return info;
     }
 
+    std::size_t ContinuationPlanner::builtPolytopes() const
+    {
+        return static_cast<std::size_t>(
+            std::count_if(charts_.begin(), charts_.end(), [](const std::unique_ptr<Chart> &c) { return c->P != nullptr; }));
+    }
+
     std::vector<Eigen::VectorXd> ContinuationPlanner::chartPolygon(std::size_t i) const
     {
         std::vector<Eigen::VectorXd> out;
-        const Chart &c = *charts_[i];
+        Chart &c = *charts_[i];
+        buildPolytope(c);
         if (!c.P)
             return out;
         for (std::size_t v : c.P->vertexIds())

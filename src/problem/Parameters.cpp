@@ -119,6 +119,8 @@ namespace cablenav::problem
                   "screen edges by the sampled motion check, run the bounded-step stage on the path's edges only"}},
                 {{"continuation", "partial_expansion", T::Boolean, "true", "true, false",
                   "A*: a chart's vertices are expanded one at a time, best child key first (false: all at once)"}},
+                {{"continuation", "lazy_polytopes", T::Boolean, "true", "true, false",
+                  "build a chart's polytope when the search first looks at it (false: when the chart is made)"}},
             };
             return t;
         }

@@ -1084,6 +1084,62 @@ TEST(ContinuationBlockElimination, PsiThatEliminatesTheBarriersMakesTheChartsOfT
     EXPECT_FALSE(ctx.continuation()->diagonalAuxiliaryBlock());
 }
 
+TEST(ContinuationLazyPolytopes, TheSameAtlasWithPolytopesBuiltOnlyForTheChartsTheSearchLooksAt)
+{
+    // a pending chart is clipped, when first looked at, by the planes it would have been clipped by as its
+    // neighbours appeared (their radii then): the same atlas to the last bit, eager or lazy, in 2-D, 3-D and 6-D,
+    // with a proof of no path and with GBF, which makes many charts it never pops
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    struct Case
+    {
+        const char *problem, *planner, *maxCharts;
+    };
+    for (const Case &cs : {Case{"robot1_qs_qg", "atlas-astar", "100000"}, Case{"robot1_nopath", "atlas-astar", "100000"},
+                           Case{"robot2_q2_q3_sigma_free", "atlas-astar", "100000"},
+                           Case{"robot2_q2_q3_free", "atlas-gbf", "100000"}, Case{"robot2_q2_q3_free", "atlas-astar", "60"}})
+    {
+        const std::string name = std::string(cs.problem) + " " + cs.planner;
+        std::vector<std::vector<Eigen::VectorXd>> centres(2), polygons(2);
+        std::vector<std::size_t> built(2), interior(2);
+        std::vector<std::string> status(2);
+        for (const bool lazy : {false, true})
+        {
+            problem::seedRandom(5);
+            problem::PlanningContext ctx(test::loadPaperProblem(cs.problem), cs.planner,
+                                         {{"precheck", "false"}, {"max_charts", cs.maxCharts}});
+            auto p = std::dynamic_pointer_cast<ContinuationPlanner>(ctx.setup()->getPlanner());
+            ASSERT_NE(p, nullptr);
+            EXPECT_TRUE(p->getLazyPolytopes()) << "the default";
+            p->setLazyPolytopes(lazy);
+            status[lazy] = problem::solve(ctx, 120 * test::searchLimitFactor).status;
+            built[lazy] = p->builtPolytopes();
+            for (std::size_t i = 0; i < p->chartCount(); ++i)
+            {
+                const auto info = p->chartInfo(i);
+                centres[lazy].push_back(info.centre);
+                interior[lazy] += info.frontier ? 0 : 1;
+                for (const Eigen::VectorXd &v : p->chartPolygon(i))
+                    polygons[lazy].push_back(v);
+            }
+            EXPECT_EQ(p->builtPolytopes(), interior[lazy]) << name << ": reading the atlas builds the rest";
+        }
+        EXPECT_EQ(status[0], status[1]) << name;
+        ASSERT_EQ(centres[0].size(), centres[1].size()) << name;
+        for (std::size_t i = 0; i < centres[0].size(); ++i)
+            ASSERT_TRUE(centres[0][i] == centres[1][i]) << name << ": chart " << i;
+        ASSERT_EQ(polygons[0].size(), polygons[1].size()) << name;
+        for (std::size_t v = 0; v < polygons[0].size(); ++v)
+            ASSERT_TRUE(polygons[0][v] == polygons[1][v]) << name << ": polytope vertex " << v;
+        EXPECT_EQ(built[0], interior[0]) << name << ": eager, every interior chart has its polytope";
+        EXPECT_LE(built[1], built[0]) << name;
+        RecordProperty(name + " built lazily", std::to_string(built[1]) + " of " + std::to_string(built[0]));
+        if (std::string(cs.planner) == "atlas-gbf")
+        {
+            EXPECT_LT(2 * built[1], built[0]) << name << ": GBF pops fewer than half of the charts it makes";
+        }
+    }
+}
+
 TEST(ContinuationBlockElimination, TheBandedQrGivesTheTangentBasisOfTheDenseQr)
 {
     // J = [A | D] (m × (m + k), D diagonal): DiagonalBlockNullBasis is the Householder QR of Jᵀ on its band. Its basis

@@ -157,6 +157,17 @@ namespace cablenav::planning
         {
             return partialExpansion_;
         }
+        /// \brief Build a chart's polytope when the search first looks at it (default true), not when the chart is
+        /// made: charts made but never popped pay nothing for it, and the cell is that of the neighbours' current
+        /// radii. false: every interior chart's polytope is built and clipped as its neighbours appear.
+        void setLazyPolytopes(bool on)
+        {
+            lazyPolytopes_ = on;
+        }
+        bool getLazyPolytopes() const
+        {
+            return lazyPolytopes_;
+        }
         void setPeriodicCoordinates(std::vector<int> coords);
         /// \brief Declare the constraint's Jacobian to be [A | D] with D diagonal in its last n − k columns (the
         /// reduced navigation constraint: one barrier variable per margin). ψ's Newton step then eliminates the
@@ -241,6 +252,9 @@ namespace cablenav::planning
             int parent = -1;         ///< the chart it was expanded from (-1: a start, goal or query chart)
             double initialRadius = 0;  ///< r_i when the chart was made (it only shrinks afterwards)
         };
+        /// \brief Charts whose polytope has been built (with setLazyPolytopes(true), those the search or a query of
+        /// the atlas has looked at; chartInfo and chartPolygon build the one they read).
+        std::size_t builtPolytopes() const;
         std::size_t chartCount() const
         {
             return charts_.size();
@@ -263,7 +277,9 @@ namespace cablenav::planning
                      const Eigen::MatrixXd *basis = nullptr);
         double childRadius(double step, double deviation, double angle) const;
         void reclipAfterShrink(Chart &c);
-        void clipTowards(Chart &c, const Eigen::VectorXd &d, bool reversed, double rOther, int id);
+        void clipTowards(Chart &c, const Eigen::VectorXd &d, bool reversed, double rOther, int id) const;
+        /// the chart's polytope if it is still pending (addChart leaves it so with setLazyPolytopes(true))
+        void buildPolytope(Chart &c) const;
         void clipWithNeighbours(int j);
         /// \p vertex: the open vertex of chart i to expand (default: the farthest one)
         bool expandOne(int i, int &child, const std::size_t *vertex = nullptr);
@@ -341,6 +357,7 @@ namespace cablenav::planning
         std::unordered_map<std::uint64_t, bool> shortcutScreens_, shortcutChecks_;
         bool lazyConfirmation_ = true;
         bool partialExpansion_ = true;
+        bool lazyPolytopes_ = true;
         const manifold::StagedMotionValidator *staged_ = nullptr;
 
         std::vector<std::unique_ptr<Chart>> charts_;
@@ -356,7 +373,8 @@ namespace cablenav::planning
         // (not ColPivHouseholderQR<MatrixXd> / PartialPivLU<MatrixXd>: libompl.so exports its own Eigen 3.3
         // instances of those, whose layout differs from Eigen 3.4's; these types are not among its symbols)
         using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-        Eigen::VectorXd s_, plane_;
+        mutable Eigen::VectorXd s_;  ///< a plane's normal (clipTowards, also from buildPolytope in const queries)
+        Eigen::VectorXd plane_;
         Eigen::MatrixXd basis_;
         // ψ's workspaces
         mutable Eigen::VectorXd d_, x_, F_, rhs_, g_;
