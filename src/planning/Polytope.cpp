@@ -600,6 +600,101 @@ namespace cablenav::planning
         }
     }  // namespace
 
+    namespace
+    {
+        /// The screen of Polytope::ridgeRank: Gaussian elimination with complete pivoting on the m x k matrix of the
+        /// unit normals (m = k - 1); false as soon as the largest entry left is below `pivot`. With complete
+        /// pivoting P A Q = L [U V], L unit lower and U upper triangular with every entry at most its row's pivot,
+        /// so the m-th singular value of A is at least the smallest pivot / (m 4^(m-1)) (||L⁻¹|| and ||Ũ⁻¹|| are at
+        /// most sqrt(m) 2^(m-1) each); ridgeRank passes a pivot that puts this above twice the rank threshold, so
+        /// "clear" never disagrees with the singular values. The other way round, when every entry left after c
+        /// steps is below `deficient`, A is within m sqrt(m k) · that entry of a matrix of rank c (||L|| <= m): the
+        /// m-th singular value is below the rank threshold, and the answer is "rank < m" without the singular
+        /// values either. Returns 1 (rank m), 0 (rank < m), -1 (undecided: the singular values decide).
+        template <unsigned int K>
+        int ridgeElimination(const double *normals, const std::uint32_t *halfspaces, unsigned int k, double pivot,
+                             double deficient)
+        {
+            if constexpr (K > 0)
+                k = K;
+            const unsigned int rows = k - 1;
+            double m[20 * 20];
+            for (unsigned int i = 0; i < rows; ++i)
+                std::copy(normals + std::size_t(halfspaces[i]) * k, normals + std::size_t(halfspaces[i]) * k + k,
+                          m + i * k);
+            for (unsigned int c = 0; c < rows; ++c)
+            {
+                unsigned int pr = c, pc = c;
+                for (unsigned int r = c; r < rows; ++r)
+                    for (unsigned int j = c; j < k; ++j)
+                        if (std::abs(m[r * k + j]) > std::abs(m[pr * k + pc]))
+                        {
+                            pr = r;
+                            pc = j;
+                        }
+                const double largest = std::abs(m[pr * k + pc]);
+                if (largest < deficient)
+                    return 0;
+                if (!(largest >= pivot))
+                    return -1;
+                if (pr != c)
+                    std::swap_ranges(m + c * k, m + c * k + k, m + pr * k);
+                if (pc != c)
+                    for (unsigned int r = 0; r < rows; ++r)
+                        std::swap(m[r * k + c], m[r * k + pc]);
+                for (unsigned int r = c + 1; r < rows; ++r)
+                {
+                    const double f = m[r * k + c] / m[c * k + c];
+                    for (unsigned int j = c; j < k; ++j)
+                        m[r * k + j] -= f * m[c * k + j];
+                }
+            }
+            return 1;
+        }
+    }  // namespace
+
+    bool Polytope::ridgeRank(const std::uint32_t *halfspaces) const
+    {
+        // rank(halfspaces, k - 1) == k - 1: the k - 1 planes meet in a line (an edge of a degenerate face vertex's
+        // keys in linkNewFace, thousands of times per 6-D clip); the screen decides the usual case, the singular
+        // values the rest
+        if (k_ < 2)
+            return rank(halfspaces, k_ - 1) == static_cast<int>(k_) - 1;
+        const double m = k_ - 1.0;
+        const double pivot = std::max(screenPivot, 2.0 * m * std::pow(4.0, m - 1.0) * rankTol_);
+        const double deficient = 0.5 * rankTol_ / (m * std::sqrt(m * k_));
+        const double *n = normals_.data();
+        int screen;
+        switch (k_)
+        {
+        case 2: screen = ridgeElimination<2>(n, halfspaces, k_, pivot, deficient); break;
+        case 3: screen = ridgeElimination<3>(n, halfspaces, k_, pivot, deficient); break;
+        case 6: screen = ridgeElimination<6>(n, halfspaces, k_, pivot, deficient); break;
+        default: screen = ridgeElimination<0>(n, halfspaces, k_, pivot, deficient); break;
+        }
+        if (screen >= 0)
+            return screen == 1;
+        return rank(halfspaces, k_ - 1) == static_cast<int>(k_) - 1;
+    }
+
+    int Polytope::normalRank(const std::vector<std::uint32_t> &halfspaces) const
+    {
+        for (std::uint32_t h : halfspaces)
+            if (h >= numHalfspaces())
+                throw std::out_of_range("Polytope::normalRank: no such halfspace");
+        return rank(halfspaces.data(), halfspaces.size());
+    }
+
+    bool Polytope::ridge(const std::vector<std::uint32_t> &halfspaces) const
+    {
+        if (halfspaces.size() + 1 != k_)
+            throw std::invalid_argument("Polytope::ridge: expected k - 1 halfspaces");
+        for (std::uint32_t h : halfspaces)
+            if (h >= numHalfspaces())
+                throw std::out_of_range("Polytope::ridge: no such halfspace");
+        return ridgeRank(halfspaces.data());
+    }
+
     bool Polytope::fullRank(const std::uint32_t *halfspaces) const
     {
         // Gaussian elimination with partial pivoting on the k x k matrix of unit normals: pivots far above the rank
@@ -970,7 +1065,7 @@ namespace cablenav::planning
                     ws.common.push_back(static_cast<std::uint32_t>(ws.key[i]));
                 }
                 ws.common.push_back(static_cast<std::uint32_t>(h));
-                if (rank(ws.common.data(), ws.common.size()) == static_cast<int>(k_) - 1)
+                if (ridgeRank(ws.common.data()))
                     addKey(x);
                 // next combination
                 std::size_t i = r;

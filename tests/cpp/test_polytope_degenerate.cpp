@@ -200,3 +200,47 @@ TEST(PolytopeDegenerate, RandomNearParallelStacksStayConsistent)
                 return;
         }
 }
+
+TEST(PolytopeDegenerate, TheScreenedRidgeTestAgreesWithTheSingularValues)
+{
+    // k - 1 normals of rank k - 1 (linkNewFace's keys): the elimination screen decides clear and clearly deficient
+    // sets without the singular values; on random planes, exact copies and near-parallel stacks (1e-4..1e-13) it
+    // must answer as the singular values do
+    for (const unsigned int k : {2u, 3u, 6u})
+    {
+        std::mt19937 rng(700 + k);
+        Polytope p(k, 1.0);
+        std::vector<Eigen::VectorXd> normals;
+        for (int c = 0; c < 24; ++c)
+        {
+            Eigen::VectorXd a = randomUnit(rng, k);
+            if (c % 3 == 1)
+                a = normals[rng() % normals.size()];  // an exact copy
+            else if (c % 3 == 2)
+            {
+                const double scale = std::pow(10.0, -4.0 - static_cast<double>(rng() % 10));
+                a = normals[rng() % normals.size()] + scale * randomUnit(rng, k);  // near-parallel
+            }
+            normals.push_back(a);
+            p.clip(a, 2.0, c);  // far out: recorded, nothing cut
+        }
+        ASSERT_EQ(p.numHalfspaces(), 2 * k + 24);
+        std::uniform_int_distribution<std::uint32_t> pick(0, static_cast<std::uint32_t>(p.numHalfspaces()) - 1);
+        int full = 0, deficient = 0;
+        for (int t = 0; t < 4000; ++t)
+        {
+            std::vector<std::uint32_t> set(k - 1);
+            for (auto &h : set)
+                h = pick(rng);
+            const bool expected = p.normalRank(set) == static_cast<int>(k) - 1;
+            ASSERT_EQ(p.ridge(set), expected) << "k " << k << " trial " << t;
+            (expected ? full : deficient) += 1;
+        }
+        EXPECT_GT(full, 100) << k;
+        if (k > 2)
+            EXPECT_GT(deficient, 20) << k;
+    }
+    Polytope p(3, 1.0);
+    EXPECT_THROW(p.ridge({0}), std::invalid_argument);
+    EXPECT_THROW(p.ridge({0, 99}), std::out_of_range);
+}

@@ -146,6 +146,13 @@ namespace cablenav::planning
         /// \brief Caller's id of halfspace i (box faces -1..-2k).
         int halfspaceId(std::size_t i) const;
 
+        /// \brief Rank of the unit normals of the given recorded halfspaces (their singular values against the
+        /// rank threshold), and whether k - 1 of them have rank k - 1 by the screened test that linking a new face
+        /// uses. Exposed for the tests; throws std::out_of_range for an index >= numHalfspaces(), and ridge()
+        /// std::invalid_argument unless k - 1 indices are given.
+        int normalRank(const std::vector<std::uint32_t> &halfspaces) const;
+        bool ridge(const std::vector<std::uint32_t> &halfspaces) const;
+
         /// \brief Henderson bookkeeping: finds a live vertex with norm > r + tolerance() that is not
         /// marked used; returns true and its id (the one with the largest norm), false if none.
         /// Amortised O(log n): a lazily updated max-heap on the vertex norms (mutable, so this const
@@ -302,6 +309,8 @@ namespace cablenav::planning
         void completeTightSet(std::size_t v, std::size_t u, std::size_t w);
         /// rank(halfspaces, k) == k, cheaply in the usual case
         bool fullRank(const std::uint32_t *halfspaces) const;
+        /// rank(halfspaces, k - 1) == k - 1 (k - 1 halfspaces), cheaply in the usual case
+        bool ridgeRank(const std::uint32_t *halfspaces) const;
         void linkNewFace(const std::vector<std::uint32_t> &faceVertices, int h);
         std::size_t startVertex();
         const Slot &live(std::size_t id) const;
