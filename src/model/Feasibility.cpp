@@ -111,7 +111,7 @@ namespace cablenav::model
             data.f0 = data.Jinv * data.w0;
             // v_i² = r E⁻¹ rᵀ (r: row i of J⁻¹) with E⁻¹ = T E3⁻¹ Tᵀ, T = [I 0; [c]× I] (Eq. 21): = y E3⁻¹ yᵀ with
             // y = r T = (r_f + r_m × c, r_m), and with a contact 2 (y E3⁻¹ yᵀ + r Ec⁻¹ rᵀ) (Eq. 23): the same as
-            // the margin enclosures, without forming E⁻¹ in F1 and J⁻¹ E⁻¹ (a third of an evaluation)
+            // the margin enclosures, without forming E⁻¹ in F1 and J⁻¹ E⁻¹
             const Mat6 &E3 = model.loadShapeInverse();
             for (int i = 0; i < 6; ++i)
             {

@@ -158,8 +158,9 @@ namespace cablenav::planning
             return partialExpansion_;
         }
         /// \brief Build a chart's polytope when the search first looks at it (default true), not when the chart is
-        /// made: charts made but never popped pay nothing for it, and the cell is that of the neighbours' current
-        /// radii. false: every interior chart's polytope is built and clipped as its neighbours appear.
+        /// made: charts made but never popped pay nothing for it. It is clipped by the planes of the radii its
+        /// neighbours had when they were linked, in the same order, so it is the polytope an eager build gives, to
+        /// the last bit. false: every interior chart's polytope is built and clipped as its neighbours appear.
         void setLazyPolytopes(bool on)
         {
             lazyPolytopes_ = on;
