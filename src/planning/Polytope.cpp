@@ -158,6 +158,14 @@ namespace cablenav::planning
         // two unit normals closer than rankTol_ differ by at most tol_ / 4 over the box (diameter 2 sqrt(k) h), so
         // planes that the rank tests call parallel cannot cut each other's faces by more than eps
         rankTol_ = std::max(relativeTolerance / (8.0 * std::sqrt(static_cast<double>(k))), minRankThreshold);
+        if (k >= 2)
+        {
+            // ridgeRank's screen on k - 1 normals (see ridgeElimination): pivots above ridgePivot_ prove rank k - 1,
+            // entries left below ridgeDeficient_ prove less
+            const double m = k - 1.0;
+            ridgePivot_ = std::max(screenPivot, 2.0 * m * std::pow(4.0, m - 1.0) * rankTol_);
+            ridgeDeficient_ = 0.5 * rankTol_ / (m * std::sqrt(m * k));
+        }
         a_ = Eigen::VectorXd::Zero(k);
         std::fill(std::begin(freeBlocks_), std::end(freeBlocks_), noBlock);
 
@@ -660,9 +668,7 @@ namespace cablenav::planning
         // values the rest
         if (k_ < 2)
             return rank(halfspaces, k_ - 1) == static_cast<int>(k_) - 1;
-        const double m = k_ - 1.0;
-        const double pivot = std::max(screenPivot, 2.0 * m * std::pow(4.0, m - 1.0) * rankTol_);
-        const double deficient = 0.5 * rankTol_ / (m * std::sqrt(m * k_));
+        const double pivot = ridgePivot_, deficient = ridgeDeficient_;
         const double *n = normals_.data();
         int screen;
         switch (k_)
@@ -677,11 +683,16 @@ namespace cablenav::planning
         return rank(halfspaces, k_ - 1) == static_cast<int>(k_) - 1;
     }
 
-    int Polytope::normalRank(const std::vector<std::uint32_t> &halfspaces) const
+    void Polytope::checkHalfspaceIndices(const std::vector<std::uint32_t> &halfspaces, const char *who) const
     {
         for (std::uint32_t h : halfspaces)
             if (h >= numHalfspaces())
-                throw std::out_of_range("Polytope::normalRank: no such halfspace");
+                throw std::out_of_range(std::string("Polytope::") + who + ": no such halfspace");
+    }
+
+    int Polytope::normalRank(const std::vector<std::uint32_t> &halfspaces) const
+    {
+        checkHalfspaceIndices(halfspaces, "normalRank");
         return rank(halfspaces.data(), halfspaces.size());
     }
 
@@ -689,9 +700,7 @@ namespace cablenav::planning
     {
         if (halfspaces.size() + 1 != k_)
             throw std::invalid_argument("Polytope::ridge: expected k - 1 halfspaces");
-        for (std::uint32_t h : halfspaces)
-            if (h >= numHalfspaces())
-                throw std::out_of_range("Polytope::ridge: no such halfspace");
+        checkHalfspaceIndices(halfspaces, "ridge");
         return ridgeRank(halfspaces.data());
     }
 

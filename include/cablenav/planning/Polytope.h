@@ -311,6 +311,8 @@ namespace cablenav::planning
         bool fullRank(const std::uint32_t *halfspaces) const;
         /// rank(halfspaces, k - 1) == k - 1 (k - 1 halfspaces), cheaply in the usual case
         bool ridgeRank(const std::uint32_t *halfspaces) const;
+        /// throws std::out_of_range (naming `who`) if an index is >= numHalfspaces()
+        void checkHalfspaceIndices(const std::vector<std::uint32_t> &halfspaces, const char *who) const;
         void linkNewFace(const std::vector<std::uint32_t> &faceVertices, int h);
         std::size_t startVertex();
         const Slot &live(std::size_t id) const;
@@ -318,6 +320,7 @@ namespace cablenav::planning
         unsigned int k_;
         double tol_;
         double rankTol_;  ///< rank threshold on the singular values of sets of unit normals
+        double ridgePivot_ = 0, ridgeDeficient_ = 0;  ///< the bounds of ridgeRank's screen (from rankTol_ and k)
         std::vector<double> normals_;  ///< k per halfspace
         std::vector<double> offsets_;
         std::vector<int> ids_;
