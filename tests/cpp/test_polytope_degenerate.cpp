@@ -238,7 +238,9 @@ TEST(PolytopeDegenerate, TheScreenedRidgeTestAgreesWithTheSingularValues)
         }
         EXPECT_GT(full, 100) << k;
         if (k > 2)
+        {
             EXPECT_GT(deficient, 20) << k;
+        }
     }
     Polytope p(3, 1.0);
     EXPECT_THROW(p.ridge({0}), std::invalid_argument);
