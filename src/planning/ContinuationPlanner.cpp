@@ -81,6 +81,7 @@ namespace cablenav::planning
         std::vector<std::pair<std::uint32_t, double>> vertexKeys;
         double vertexKeysRadius = -1;
         std::uint64_t vertexKeysSearch = 0;
+        std::uint64_t goalStepSearch = 0;  ///< the search that last tried this chart's goal step (goalStep)
         mutable bool registered = false;   ///< entered into OMPL's atlas (registerCharts)
     };
 
@@ -157,6 +158,8 @@ namespace cablenav::planning
                            &ContinuationPlanner::getLazyConfirmation, "0,1");
         declareParam<bool>("partial_expansion", this, &ContinuationPlanner::setPartialExpansion,
                            &ContinuationPlanner::getPartialExpansion, "0,1");
+        declareParam<bool>("goal_steps", this, &ContinuationPlanner::setGoalSteps, &ContinuationPlanner::getGoalSteps,
+                           "0,1");
         declareParam<bool>("lazy_polytopes", this, &ContinuationPlanner::setLazyPolytopes,
                            &ContinuationPlanner::getLazyPolytopes, "0,1");
 
@@ -609,7 +612,7 @@ namespace cablenav::planning
             ch.vertexKeysRadius = ch.r;
         }
         const double gc = s.g[c];
-        return ch.P->bestOpenVertex(
+        const bool found = ch.P->bestOpenVertex(
             ch.r,
             [&](std::size_t u) {
                 if (u >= ch.vertexKeys.size())
@@ -629,6 +632,48 @@ namespace cablenav::planning
                 return gc + e.second;
             },
             v, key);
+        if (!goalStep(s, c))
+            return found;
+        // the goal step's child point is in vp_: its key as a vertex's
+        double h = inf;
+        for (const auto &g : s.goals)
+            h = std::min(h, cost(vp_, g));
+        const double kg = gc + cost(ch.x, vp_) + h;
+        if (!found || kg <= key)
+        {
+            v = goalStepVertex;
+            key = kg;
+        }
+        return true;
+    }
+
+    bool ContinuationPlanner::goalStep(Search &s, int c) const
+    {
+        // the point of the chart's ball towards the nearest goal (the tangent projection of the difference, scaled
+        // to the radius), if that point is still in the chart's cell: once per chart and search. Tangent point in
+        // plane_, ambient in vp_
+        Chart &ch = *charts_[c];
+        if (!goalSteps_ || ch.goalStepSearch == s.id || !ch.P || s.goals.empty())
+            return false;
+        const Eigen::VectorXd *goal = nullptr;
+        double best = inf;
+        for (const auto &g : s.goals)
+            if (const double h = cost(ch.x, g); h < best)
+            {
+                best = h;
+                goal = &g;
+            }
+        differenceInto(ch.x, *goal, dw_);
+        goalPoint_.noalias() = ch.phi.transpose() * dw_;
+        const double len = goalPoint_.norm();
+        if (!(len > 1e-12 * ch.r))
+            return false;
+        goalPoint_ *= ch.r / len;
+        if (!ch.P->contains(goalPoint_))
+            return false;
+        vp_ = ch.x;
+        vp_.noalias() += ch.phi * goalPoint_;
+        return true;
     }
 
     bool ContinuationPlanner::expandOne(int i, int &child, const std::size_t *vertex)
@@ -643,8 +688,17 @@ namespace cablenav::planning
             v = *vertex;
         else if (!c.P->findOpenVertex(c.r, v))
             return c.P->compact(), false;  // closed: the polytope gives its storage slack back
-        plane_ = c.P->vertex(v);
-        plane_ *= c.r / plane_.norm();
+        if (v == goalStepVertex)
+        {
+            // the goal step (goalStep put its tangent point in goalPoint_): tried once per search whatever happens
+            plane_ = goalPoint_;
+            c.goalStepSearch = goalStepSearch_;
+        }
+        else
+        {
+            plane_ = c.P->vertex(v);
+            plane_ *= c.r / plane_.norm();
+        }
 
         d_ = c.x;
         d_.noalias() += c.phi * plane_;  // the point on the tangent plane
@@ -678,7 +732,7 @@ namespace cablenav::planning
                 }
                 reclipAfterShrink(c);
             }
-            else
+            else if (v != goalStepVertex)
             {
                 // a numeric limit, not evidence: a later "no path" cannot be claimed over this chart
                 c.P->markUsed(v);
@@ -696,7 +750,7 @@ namespace cablenav::planning
         child = addChart(x, childRadius(c.r, deviation, angle), !stateValid(x), i, sameBasis ? &basis_ : nullptr);
         // charts_ may have reallocated: re-fetch
         Chart &cc = *charts_[i];
-        if (cc.P->isVertex(v) && !cc.P->isUsed(v) && cc.P->vertex(v).norm() > cc.r)
+        if (v != goalStepVertex && cc.P->isVertex(v) && !cc.P->isUsed(v) && cc.P->vertex(v).norm() > cc.r)
             cc.P->markUsed(v);
         return true;
     }
@@ -1121,8 +1175,15 @@ namespace cablenav::planning
                 relax(s, c);
                 continue;
             }
-            while (!limitHit(s, ptc) && expandOne(c, child))
+            buildPolytope(*charts_[c]);
+            bool first = true;
+            while (!limitHit(s, ptc))
             {
+                std::size_t gv = goalStepVertex;
+                const bool step = first && goalStep(s, c);
+                first = false;
+                if (!expandOne(c, child, step ? &gv : nullptr))
+                    break;
                 if (child < 0 || charts_[child]->frontier)
                     continue;
                 if (childReachesGoal(s, c, child))
@@ -1374,6 +1435,7 @@ namespace cablenav::planning
         infeasible_ = false;
         Search s;
         s.id = ++searches_;
+        goalStepSearch_ = s.id;
         const ob::PlannerStatus::StatusType q = readQuery(s);
         if (q != ob::PlannerStatus::UNKNOWN)
             return q;

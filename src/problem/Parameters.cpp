@@ -121,6 +121,8 @@ namespace cablenav::problem
                   "A*: a chart's vertices are expanded one at a time, best child key first (false: all at once)"}},
                 {{"continuation", "lazy_polytopes", T::Boolean, "true", "true, false",
                   "build a chart's polytope when the search first looks at it (false: when the chart is made)"}},
+                {{"continuation", "goal_steps", T::Boolean, "true", "true, false",
+                  "a chart's first child may be made towards the goal, where its ball's boundary there is still uncovered"}},
             };
             return t;
         }

@@ -441,6 +441,7 @@ namespace
         });
         t.planner->setSmoothing(false);
         t.planner->setPartialExpansion(partial);
+        t.planner->setGoalSteps(false);  // children at polytope vertices only (goal steps: ContinuationGoalSteps)
         PlaneRun out;
         EXPECT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(60.0)), ob::PlannerStatus::EXACT_SOLUTION);
         const auto &path = t.ss->getSolutionPath();
@@ -477,6 +478,126 @@ TEST(ContinuationAStar, PartialExpansionMakesOnlyChartsWhoseKeysStayBelowThePath
     std::cout << "full: " << full.charts << " charts, cost " << full.cost << ", excess " << full.excess
               << "; partial: " << partial.charts << " charts, cost " << partial.cost << ", excess " << partial.excess
               << "\n";
+}
+
+namespace
+{
+    /// the hyperplane x_k = 0 in R^(k+1): a flat k-dimensional manifold
+    class HyperplaneConstraint : public ob::Constraint
+    {
+    public:
+        explicit HyperplaneConstraint(unsigned int k) : ob::Constraint(k + 1, 1), k_(k)
+        {
+        }
+        void function(const Eigen::Ref<const Eigen::VectorXd> &x, Eigen::Ref<Eigen::VectorXd> out) const override
+        {
+            out[0] = x[k_];
+        }
+        void jacobian(const Eigen::Ref<const Eigen::VectorXd> &, Eigen::Ref<Eigen::MatrixXd> out) const override
+        {
+            out.setZero();
+            out(0, k_) = 1;
+        }
+
+    private:
+        unsigned int k_;
+    };
+
+    struct FlatRun
+    {
+        ob::PlannerStatus::StatusType status = ob::PlannerStatus::UNKNOWN;
+        std::size_t charts = 0;
+        std::size_t startChildren = 0;  ///< charts made from the start chart
+        double cost = 0;      ///< of the graph path (no smoothing)
+        double distance = 0;  ///< |goal - start|
+    };
+
+    /// A* or GBF across the flat k-manifold, start and goal 2 apart along a direction that is neither an axis nor a
+    /// diagonal of the chart boxes, r = 0.1, at most maxCharts charts
+    FlatRun acrossTheFlat(unsigned int k, ContinuationPlanner::Strategy strategy, bool goalSteps, unsigned int maxCharts)
+    {
+        Eigen::VectorXd dir = Eigen::VectorXd::Zero(k + 1);
+        for (unsigned int j = 0; j < k; ++j)
+            dir[j] = 1.0 + 0.7 * j;
+        dir.normalize();
+        const Eigen::VectorXd start = -dir, goal = dir;
+        auto t = makeTextbook(std::make_shared<HyperplaneConstraint>(k), start, goal, 0.1);
+        t.planner->setStrategy(strategy);
+        t.planner->setGoalSteps(goalSteps);
+        t.planner->setMaxCharts(maxCharts);
+        t.planner->setSmoothing(false);
+        FlatRun out;
+        out.distance = (goal - start).norm();
+        out.status = t.ss->solve(ob::timedPlannerTerminationCondition(120.0));
+        out.charts = t.planner->chartCount();
+        for (std::size_t i = 0; i < out.charts; ++i)
+            out.startChildren += t.planner->chartInfo(i).parent == 0;
+        if (out.status == ob::PlannerStatus::EXACT_SOLUTION)
+        {
+            const auto &path = t.ss->getSolutionPath();
+            for (std::size_t i = 1; i < path.getStateCount(); ++i)
+                out.cost += (PredicateMotionValidator::vec(path.getState(i)) -
+                             PredicateMotionValidator::vec(path.getState(i - 1))).norm();
+        }
+        return out;
+    }
+}  // namespace
+
+TEST(ContinuationGoalSteps, OnAFlatManifoldTheChartsLineUpTowardsTheGoal)
+{
+    // A chart's first child of a search is made at the point of its ball towards the goal when that point is still in
+    // its cell. On a flat manifold every such step lies on the segment to the goal: the charts of A* and GBF line up
+    // along it, d / r of them and a few more, whatever the dimension (A* also makes the start chart's other children:
+    // the queue holds nothing else while the start chart is expanded). Without goal steps a child is made at a
+    // polytope vertex, which in k dimensions starts as a corner of the box, and A* fills the ellipsoid of its keys:
+    // in 6-D it makes several times more charts (or runs out of the limit given to it).
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    const double r = 0.1;
+    for (const unsigned int k : {2u, 3u, 6u})
+        for (const auto strategy : {ContinuationPlanner::Strategy::AStar, ContinuationPlanner::Strategy::GreedyBestFirst})
+        {
+            const bool astar = strategy == ContinuationPlanner::Strategy::AStar;
+            const FlatRun with = acrossTheFlat(k, strategy, true, 2000);
+            ASSERT_EQ(with.status, ob::PlannerStatus::EXACT_SOLUTION) << "k = " << k;
+            EXPECT_LE(static_cast<double>(with.charts - with.startChildren), 1.2 * with.distance / r + 4)
+                << "k = " << k << ", A* " << astar;
+            if (!astar)
+            {
+                EXPECT_EQ(with.startChildren, 1u) << "k = " << k;
+            }
+            EXPECT_LE(with.cost, with.distance * (1 + 1e-6)) << "k = " << k << ", A* " << astar;
+            const unsigned int limit = static_cast<unsigned int>(4 * with.charts);
+            const FlatRun without = acrossTheFlat(k, strategy, false, limit);
+            std::cout << "k = " << k << (astar ? ", A*" : ", GBF") << ": " << with.charts << " charts with goal steps ("
+                      << with.startChildren << " from the start), "
+                      << without.charts << (without.status == ob::PlannerStatus::EXACT_SOLUTION ? "" : " (stopped)")
+                      << " without\n";
+            if (k == 6 && astar)
+            {
+                EXPECT_GT(without.charts, 3 * with.charts);
+            }
+        }
+}
+
+TEST(ContinuationGoalSteps, AnExhaustiveAtlasIsAsLargeAndCoversAsWithoutThem)
+{
+    // A goal step is a point of the ball's boundary inside the chart's cell, as an open vertex is: the atlas of a
+    // search that never reaches its goal (off the manifold) still closes and covers the sphere, with about the
+    // charts of the atlas made from vertices alone (a step outside the cell would make charts where others cover)
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    const Eigen::Vector3d start(1, 0, 0), goal(0, 0.6, 3);
+    std::size_t charts[2];
+    for (const bool steps : {false, true})
+    {
+        auto t = makeTextbook(std::make_shared<SphereConstraint>(3), start, goal, 0.2);
+        t.planner->setGoalSteps(steps);
+        t.ss->solve(ob::timedPlannerTerminationCondition(120.0));
+        EXPECT_TRUE(t.planner->provedInfeasible()) << t.planner->lastMessage();
+        expectClosedCovering(*t.planner, [](std::mt19937 &rng) { return randomUnit(rng, 3); }, 0.01);
+        charts[steps] = t.planner->chartCount();
+    }
+    std::cout << charts[0] << " charts without goal steps, " << charts[1] << " with\n";
+    EXPECT_LE(static_cast<double>(charts[1]), 1.1 * static_cast<double>(charts[0]));
 }
 
 TEST(ContinuationTextbook, APointOfTheChartFartherThanEpsilonFromItsTangentPlaneIsInTheChart)
@@ -972,7 +1093,9 @@ TEST(ContinuationLazyConfirmation, TheCountsOfWholeChecksStartAgainWithEachAtlas
     // query on a fresh atlas must report what the first did, not the sum of both
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
     problem::seedRandom(5);
-    problem::PlanningContext ctx(test::loadPaperProblem("robot1_qs2_qg"), "atlas-gbf", {{"precheck", "false"}});
+    // (without smoothing every edge of the path gets the whole check; a shortcut could replace them all)
+    problem::PlanningContext ctx(test::loadPaperProblem("robot1_qs2_qg"), "atlas-gbf",
+                                 {{"precheck", "false"}, {"smoothing", "false"}});
     std::size_t checks[2], confirmations[2];
     for (int run = 0; run < 2; ++run)
     {
@@ -1092,13 +1215,17 @@ TEST(ContinuationLazyPolytopes, TheSameAtlasWithPolytopesBuiltOnlyForTheChartsTh
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
     struct Case
     {
-        const char *problem, *planner, *maxCharts;
+        const char *problem, *planner, *maxCharts, *goalSteps;
     };
-    for (const Case &cs : {Case{"robot1_qs_qg", "atlas-astar", "100000"}, Case{"robot1_nopath", "atlas-astar", "100000"},
-                           Case{"robot2_q2_q3_sigma_free", "atlas-astar", "100000"},
-                           Case{"robot2_q2_q3_free", "atlas-gbf", "100000"}, Case{"robot2_q2_q3_free", "atlas-astar", "60"}})
+    // (GBF without goal steps makes its old 6-D atlas, of which it pops a few: with them it pops most of its charts)
+    for (const Case &cs : {Case{"robot1_qs_qg", "atlas-astar", "100000", "true"},
+                           Case{"robot1_nopath", "atlas-astar", "100000", "true"},
+                           Case{"robot2_q2_q3_sigma_free", "atlas-astar", "100000", "true"},
+                           Case{"robot2_q2_q3_free", "atlas-gbf", "100000", "false"},
+                           Case{"robot2_q2_q3_free", "atlas-gbf", "100000", "true"},
+                           Case{"robot2_q2_q3_free", "atlas-astar", "60", "true"}})
     {
-        const std::string name = std::string(cs.problem) + " " + cs.planner;
+        const std::string name = std::string(cs.problem) + " " + cs.planner + " goal steps " + cs.goalSteps;
         std::vector<std::vector<Eigen::VectorXd>> centres(2), polygons(2);
         std::vector<std::size_t> built(2), interior(2);
         std::vector<std::string> status(2);
@@ -1106,7 +1233,8 @@ TEST(ContinuationLazyPolytopes, TheSameAtlasWithPolytopesBuiltOnlyForTheChartsTh
         {
             problem::seedRandom(5);
             problem::PlanningContext ctx(test::loadPaperProblem(cs.problem), cs.planner,
-                                         {{"precheck", "false"}, {"max_charts", cs.maxCharts}});
+                                         {{"precheck", "false"}, {"max_charts", cs.maxCharts},
+                                          {"goal_steps", cs.goalSteps}});
             auto p = std::dynamic_pointer_cast<ContinuationPlanner>(ctx.setup()->getPlanner());
             ASSERT_NE(p, nullptr);
             EXPECT_TRUE(p->getLazyPolytopes()) << "the default";
@@ -1133,7 +1261,7 @@ TEST(ContinuationLazyPolytopes, TheSameAtlasWithPolytopesBuiltOnlyForTheChartsTh
         EXPECT_EQ(built[0], interior[0]) << name << ": eager, every interior chart has its polytope";
         EXPECT_LE(built[1], built[0]) << name;
         RecordProperty(name + " built lazily", std::to_string(built[1]) + " of " + std::to_string(built[0]));
-        if (std::string(cs.planner) == "atlas-gbf")
+        if (std::string(cs.planner) == "atlas-gbf" && std::string(cs.goalSteps) == "false")
         {
             EXPECT_LT(2 * built[1], built[0]) << name << ": GBF pops fewer than half of the charts it makes";
         }

@@ -157,6 +157,18 @@ namespace cablenav::planning
         {
             return partialExpansion_;
         }
+        /// \brief A chart's first child of a search may be made towards the goal: the point of its ball in the
+        /// direction of the goal's tangent projection, if that point is still in its cell (a point of the uncovered
+        /// boundary, like a vertex: the coverage and the proof of "no path" are the same). A*: when its key is the
+        /// chart's best; GBF: first.
+        void setGoalSteps(bool on)
+        {
+            goalSteps_ = on;
+        }
+        bool getGoalSteps() const
+        {
+            return goalSteps_;
+        }
         /// \brief Build a chart's polytope when the search first looks at it (default true), not when the chart is
         /// made: charts made but never popped pay nothing for it. It is clipped by the planes of the radii its
         /// neighbours had when they were linked, in the same order, so it is the polytope an eager build gives, to
@@ -359,6 +371,12 @@ namespace cablenav::planning
         bool lazyConfirmation_ = true;
         bool partialExpansion_ = true;
         bool lazyPolytopes_ = true;
+        bool goalSteps_ = true;
+        std::uint64_t goalStepSearch_ = 0;  ///< the id of the search running (expandOne marks the goal step tried)
+        mutable Eigen::VectorXd goalPoint_;
+        static constexpr std::size_t goalStepVertex = std::numeric_limits<std::size_t>::max();
+        /// the chart's goal step for search s, if it has one (tangent point in goalPoint_, ambient in vp_)
+        bool goalStep(Search &s, int c) const;
         const manifold::StagedMotionValidator *staged_ = nullptr;
 
         std::vector<std::unique_ptr<Chart>> charts_;
