@@ -72,6 +72,7 @@ namespace cablenav::planning
         int parent = -1;                   ///< the chart it was expanded from (-1: start, goal, query)
         std::unique_ptr<Polytope> P;       ///< null for frontier charts, and for interior ones until first needed
         bool pending = false;              ///< interior chart whose polytope is not built yet (buildPolytope)
+        std::uint32_t clipped = 0;         ///< leading entries of nbrs whose planes P has (buildPolytope: the rest)
         bool frontier = false;             ///< invalid centre (or no tangent basis): never expanded
         bool numericFailure = false;       ///< valid centre but no tangent basis: a proof cannot rely on it
         unsigned int givenUp = 0;          ///< polytope vertices abandoned at the minimum radius
@@ -457,15 +458,22 @@ namespace cablenav::planning
         // if each had been made when its neighbour appeared, so the same polytope to the last bit and the same
         // atlas (a pending chart has never been expanded, so its own radius has not changed). A chart the search
         // never looks at (the charts made but never popped) never pays for it.
-        if (!c.pending)
-            return;
-        c.pending = false;
-        c.P = std::make_unique<Polytope>(k_, magic::boxFactor * c.r);
-        for (const Neighbour &e : c.nbrs)
+        // The same holds for the neighbours that come after the polytope was built: their planes wait in nbrs until
+        // the chart is looked at again (its radius changes only while it is expanded, after such a call), so a chart
+        // that is never popped again never pays for them.
+        if (c.pending)
         {
-            const Chart &ck = *charts_[e.id];
-            differenceInto(c.x, ck.x, d_);
-            clipTowards(c, d_, false, e.rLinked, e.id);
+            c.pending = false;
+            c.P = std::make_unique<Polytope>(k_, magic::boxFactor * c.r);
+            c.clipped = 0;
+        }
+        if (!c.P)
+            return;
+        for (; c.clipped < c.nbrs.size(); ++c.clipped)
+        {
+            const Neighbour &e = c.nbrs[c.clipped];
+            differenceInto(c.x, charts_[e.id]->x, d_);
+            clipTowards(c, d_, e.rLinked, e.id);
         }
     }
 
@@ -489,22 +497,24 @@ namespace cablenav::planning
             const double nan = std::numeric_limits<double>::quiet_NaN();
             cj.nbrs.push_back({nan, ck.r, k, state});
             ck.nbrs.push_back({nan, cj.r, j, state});
-            if (cj.P)
-                clipTowards(cj, d_, false, ck.r, k);
-            if (ck.P)
-                clipTowards(ck, d_, true, cj.r, j);
+            // cj is still pending (addChart builds it after this). With lazy polytopes a built ck gets the plane when
+            // it is next looked at (buildPolytope), else now
+            if (!lazyPolytopes_ && ck.P)
+            {
+                // the difference taken from ck, as buildPolytope takes it (a wrapped angle difference is not exactly
+                // antisymmetric)
+                differenceInto(ck.x, cj.x, d_);
+                clipTowards(ck, d_, cj.r, j);
+                ck.clipped = static_cast<std::uint32_t>(ck.nbrs.size());
+            }
         }
     }
 
-    void ContinuationPlanner::clipTowards(Chart &c, const Eigen::VectorXd &d, bool reversed, double rOther,
-                                          int id) const
+    void ContinuationPlanner::clipTowards(Chart &c, const Eigen::VectorXd &d, double rOther, int id) const
     {
         // the plane between c's ball and the other chart's, in c's tangent space: s·x <= (|s|² + r_c² − r_o²) / 2 with
-        // s = Φ_cᵀ d, d the ambient difference from c's centre to the other's (reversed: d points the other way)
-        if (reversed)
-            s_.noalias() = -(c.phi.transpose() * d);
-        else
-            s_.noalias() = c.phi.transpose() * d;
+        // s = Φ_cᵀ d, d the ambient difference from c's centre to the other's
+        s_.noalias() = c.phi.transpose() * d;
         if (s_.norm() > 1e-12)
             c.P->clip(s_, 0.5 * (s_.squaredNorm() + c.r * c.r - rOther * rOther), id);
     }
@@ -519,7 +529,7 @@ namespace cablenav::planning
         {
             const Chart &ck = *charts_[e.id];
             differenceInto(c.x, ck.x, d_);
-            clipTowards(c, d_, false, ck.r, e.id);
+            clipTowards(c, d_, ck.r, e.id);
         }
     }
 
@@ -750,6 +760,7 @@ namespace cablenav::planning
         child = addChart(x, childRadius(c.r, deviation, angle), !stateValid(x), i, sameBasis ? &basis_ : nullptr);
         // charts_ may have reallocated: re-fetch
         Chart &cc = *charts_[i];
+        buildPolytope(cc);  // the plane towards the child
         if (v != goalStepVertex && cc.P->isVertex(v) && !cc.P->isUsed(v) && cc.P->vertex(v).norm() > cc.r)
             cc.P->markUsed(v);
         return true;

@@ -1210,8 +1210,9 @@ TEST(ContinuationBlockElimination, PsiThatEliminatesTheBarriersMakesTheChartsOfT
 TEST(ContinuationLazyPolytopes, TheSameAtlasWithPolytopesBuiltOnlyForTheChartsTheSearchLooksAt)
 {
     // a pending chart is clipped, when first looked at, by the planes it would have been clipped by as its
-    // neighbours appeared (their radii then): the same atlas to the last bit, eager or lazy, in 2-D, 3-D and 6-D,
-    // with a proof of no path and with GBF, which makes many charts it never pops
+    // neighbours appeared (their radii then), and a built chart gets the planes of the neighbours made since when it
+    // is looked at again: the same atlas to the last bit, eager (every plane when the neighbour appears) or lazy, in
+    // 2-D, 3-D and 6-D, with a proof of no path and with GBF, which makes many charts it never pops
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
     struct Case
     {

@@ -172,7 +172,8 @@ namespace cablenav::planning
         /// \brief Build a chart's polytope when the search first looks at it (default true), not when the chart is
         /// made: charts made but never popped pay nothing for it. It is clipped by the planes of the radii its
         /// neighbours had when they were linked, in the same order, so it is the polytope an eager build gives, to
-        /// the last bit. false: every interior chart's polytope is built and clipped as its neighbours appear.
+        /// the last bit. The planes of neighbours made after it was built wait likewise until it is looked at again.
+        /// false: every interior chart's polytope is built and clipped as its neighbours appear.
         void setLazyPolytopes(bool on)
         {
             lazyPolytopes_ = on;
@@ -290,7 +291,7 @@ namespace cablenav::planning
                      const Eigen::MatrixXd *basis = nullptr);
         double childRadius(double step, double deviation, double angle) const;
         void reclipAfterShrink(Chart &c);
-        void clipTowards(Chart &c, const Eigen::VectorXd &d, bool reversed, double rOther, int id) const;
+        void clipTowards(Chart &c, const Eigen::VectorXd &d, double rOther, int id) const;
         /// the chart's polytope if it is still pending (addChart leaves it so with setLazyPolytopes(true))
         void buildPolytope(Chart &c) const;
         void clipWithNeighbours(int j);
