@@ -82,7 +82,8 @@ namespace cablenav::planning
         std::vector<std::pair<std::uint32_t, double>> vertexKeys;
         double vertexKeysRadius = -1;
         std::uint64_t vertexKeysSearch = 0;
-        std::uint64_t goalStepSearch = 0;  ///< the search that last tried this chart's goal step (goalStep)
+        std::uint64_t goalStepSearch = 0;  ///< the search that last looked at this chart's goal step (goalStep)
+        double goalStepRadius = -1;        ///< the radius it had no goal step at then (-1: the step was taken)
         mutable bool registered = false;   ///< entered into OMPL's atlas (registerCharts)
     };
 
@@ -661,9 +662,11 @@ namespace cablenav::planning
     {
         // the point of the chart's ball towards the nearest goal (the tangent projection of the difference, scaled
         // to the radius), if that point is still in the chart's cell: once per chart and search. Tangent point in
-        // plane_, ambient in vp_
+        // goalPoint_, ambient in vp_. A chart without one is not asked again while its radius stays (the cell is
+        // only ever clipped, so the point stays outside it)
         Chart &ch = *charts_[c];
-        if (!goalSteps_ || ch.goalStepSearch == s.id || !ch.P || s.goals.empty())
+        if (!goalSteps_ || !ch.P || s.goals.empty() ||
+            (ch.goalStepSearch == s.id && (ch.goalStepRadius < 0 || ch.goalStepRadius == ch.r)))
             return false;
         const Eigen::VectorXd *goal = nullptr;
         double best = inf;
@@ -676,11 +679,14 @@ namespace cablenav::planning
         differenceInto(ch.x, *goal, dw_);
         goalPoint_.noalias() = ch.phi.transpose() * dw_;
         const double len = goalPoint_.norm();
-        if (!(len > 1e-12 * ch.r))
+        if (len > 1e-12 * ch.r)
+            goalPoint_ *= ch.r / len;
+        if (!(len > 1e-12 * ch.r) || !ch.P->contains(goalPoint_))
+        {
+            ch.goalStepSearch = s.id;
+            ch.goalStepRadius = ch.r;
             return false;
-        goalPoint_ *= ch.r / len;
-        if (!ch.P->contains(goalPoint_))
-            return false;
+        }
         vp_ = ch.x;
         vp_.noalias() += ch.phi * goalPoint_;
         return true;
@@ -703,6 +709,7 @@ namespace cablenav::planning
             // the goal step (goalStep put its tangent point in goalPoint_): tried once per search whatever happens
             plane_ = goalPoint_;
             c.goalStepSearch = goalStepSearch_;
+            c.goalStepRadius = -1;
         }
         else
         {
