@@ -349,7 +349,7 @@ def add_plan(sub) -> argparse.ArgumentParser:
         "max_charts_per_extension, separated, backoff, position_scale, position_bound, motion_resolution, precheck "
         "(default true: the det J sign certificate answers Infeasible before any search when start and goal have "
         "proven opposite signs of det J), and planner parameters by their OMPL names (range, ...; atlas-astar / atlas-gbf: radius, epsilon, alpha, "
-        "beta, max_charts, smoothing, lazy_confirmation, partial_expansion, lazy_polytopes); they override the problem file's [space] and [planner] sections.",
+        "beta, max_charts, smoothing, lazy_confirmation, partial_expansion, lazy_polytopes, goal_steps); they override the problem file's [space] and [planner] sections.",
     )
     _add_problem(p)
     p.add_argument(

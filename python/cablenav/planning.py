@@ -423,7 +423,7 @@ def plan(
         space parameters (rho, epsilon, alpha, exploration, delta, lambda, max_charts_per_extension, separated,
         backoff, position_scale, position_bound, motion_resolution) and planner parameters by their OMPL names
         (range, ...; for atlas-astar / atlas-gbf: radius, epsilon, alpha, beta, max_charts, smoothing,
-        lazy_confirmation, partial_expansion, lazy_polytopes). Values may
+        lazy_confirmation, partial_expansion, lazy_polytopes, goal_steps). Values may
         be numbers, bools or strings. They override the problem file's [space] and [planner] sections.
 
     Raises
