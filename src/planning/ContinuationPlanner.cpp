@@ -635,10 +635,7 @@ namespace cablenav::planning
                     const auto w = ch.P->vertex(u);
                     vp_ = ch.x;
                     vp_.noalias() += (ch.r / w.norm()) * (ch.phi * w);
-                    double h = inf;
-                    for (const auto &g : s.goals)
-                        h = std::min(h, cost(vp_, g));
-                    e = {gen, cost(ch.x, vp_) + h};
+                    e = {gen, cost(ch.x, vp_) + goalCost(s, vp_)};
                 }
                 return gc + e.second;
             },
@@ -646,10 +643,7 @@ namespace cablenav::planning
         if (!goalStep(s, c))
             return found;
         // the goal step's child point is in vp_: its key as a vertex's
-        double h = inf;
-        for (const auto &g : s.goals)
-            h = std::min(h, cost(vp_, g));
-        const double kg = gc + cost(ch.x, vp_) + h;
+        const double kg = gc + cost(ch.x, vp_) + goalCost(s, vp_);
         if (!found || kg <= key)
         {
             v = goalStepVertex;
@@ -665,6 +659,7 @@ namespace cablenav::planning
         // goalPoint_, ambient in vp_. A chart without one is not asked again while its radius stays (the cell is
         // only ever clipped, so the point stays outside it)
         Chart &ch = *charts_[c];
+        buildPolytope(ch);
         if (!goalSteps_ || !ch.P || s.goals.empty() ||
             (ch.goalStepSearch == s.id && (ch.goalStepRadius < 0 || ch.goalStepRadius == ch.r)))
             return false;
@@ -680,16 +675,18 @@ namespace cablenav::planning
         goalPoint_.noalias() = ch.phi.transpose() * dw_;
         const double len = goalPoint_.norm();
         if (len > 1e-12 * ch.r)
-            goalPoint_ *= ch.r / len;
-        if (!(len > 1e-12 * ch.r) || !ch.P->contains(goalPoint_))
         {
-            ch.goalStepSearch = s.id;
-            ch.goalStepRadius = ch.r;
-            return false;
+            goalPoint_ *= ch.r / len;
+            if (ch.P->contains(goalPoint_))
+            {
+                vp_ = ch.x;
+                vp_.noalias() += ch.phi * goalPoint_;
+                return true;
+            }
         }
-        vp_ = ch.x;
-        vp_.noalias() += ch.phi * goalPoint_;
-        return true;
+        ch.goalStepSearch = s.id;
+        ch.goalStepRadius = ch.r;
+        return false;
     }
 
     bool ContinuationPlanner::expandOne(int i, int &child, const std::size_t *vertex)
@@ -1043,13 +1040,16 @@ namespace cablenav::planning
     {
         s.grow(charts_.size());
         if (std::isnan(s.h[c]))
-        {
-            double best = inf;
-            for (const auto &g : s.goals)
-                best = std::min(best, cost(charts_[c]->x, g));
-            s.h[c] = best;
-        }
+            s.h[c] = goalCost(s, charts_[c]->x);
         return s.h[c];
+    }
+
+    double ContinuationPlanner::goalCost(const Search &s, const Eigen::VectorXd &x) const
+    {
+        double best = inf;
+        for (const auto &g : s.goals)
+            best = std::min(best, cost(x, g));
+        return best;
     }
 
     void ContinuationPlanner::push(Search &s, int c, double key)
@@ -1193,7 +1193,6 @@ namespace cablenav::planning
                 relax(s, c);
                 continue;
             }
-            buildPolytope(*charts_[c]);
             bool first = true;
             while (!limitHit(s, ptc))
             {

@@ -378,6 +378,8 @@ namespace cablenav::planning
         static constexpr std::size_t goalStepVertex = std::numeric_limits<std::size_t>::max();
         /// the chart's goal step for search s, if it has one (tangent point in goalPoint_, ambient in vp_)
         bool goalStep(Search &s, int c) const;
+        /// the smallest cost from x to a goal of s (the heuristic's value at x)
+        double goalCost(const Search &s, const Eigen::VectorXd &x) const;
         const manifold::StagedMotionValidator *staged_ = nullptr;
 
         std::vector<std::unique_ptr<Chart>> charts_;
