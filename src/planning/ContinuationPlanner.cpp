@@ -58,9 +58,10 @@ namespace cablenav::planning
     struct Neighbour
     {
         double cost;       ///< step cost of the edge, NaN until needed
-        double rLinked;    ///< the other chart's radius when the two were linked (its plane in a pending polytope)
+        double rLinked;    ///< the other chart's radius as this chart's plane towards it uses it (updated when it shrinks)
         int id;
         signed char state; ///< EdgeState
+        bool plane;        ///< the cells are separated by the plane between the balls (sameSheet); else only an edge
     };
 
     struct ContinuationPlanner::Chart
@@ -73,6 +74,8 @@ namespace cablenav::planning
         std::unique_ptr<Polytope> P;       ///< null for frontier charts, and for interior ones until first needed
         bool pending = false;              ///< interior chart whose polytope is not built yet (buildPolytope)
         std::uint32_t clipped = 0;         ///< leading entries of nbrs whose planes P has (buildPolytope: the rest)
+        std::uint32_t firstNbrs = 0;       ///< the neighbours it had when made (the first build clips them nearest first)
+        bool stale = false;                ///< a neighbour shrank and its plane was a facet (shrinkChart, consolidate)
         bool frontier = false;             ///< invalid centre (or no tangent basis): never expanded
         bool numericFailure = false;       ///< valid centre but no tangent basis: a proof cannot rely on it
         unsigned int givenUp = 0;          ///< polytope vertices abandoned at the minimum radius
@@ -446,6 +449,7 @@ namespace cablenav::planning
         charts_.push_back(std::move(ch));
         maxRadius_ = std::max(maxRadius_, charts_[j]->r);
         clipWithNeighbours(j);
+        charts_[j]->firstNbrs = static_cast<std::uint32_t>(charts_[j]->nbrs.size());
         nn_.add(j);
         if (!lazyPolytopes_)
             buildPolytope(*charts_[j]);
@@ -454,28 +458,88 @@ namespace cablenav::planning
 
     void ContinuationPlanner::buildPolytope(Chart &c) const
     {
-        // the box, clipped by the plane towards every neighbour in the order they came (those there when the chart
-        // was made, then those made later), each with the radius it had then: the same clips in the same order as
-        // if each had been made when its neighbour appeared, so the same polytope to the last bit and the same
-        // atlas (a pending chart has never been expanded, so its own radius has not changed). A chart the search
-        // never looks at (the charts made but never popped) never pays for it.
-        // The same holds for the neighbours that come after the polytope was built: their planes wait in nbrs until
-        // the chart is looked at again (its radius changes only while it is expanded, after such a call), so a chart
-        // that is never popped again never pays for them.
+        // A pending chart gets the box clipped by the planes towards the neighbours it had when it was made, nearest
+        // plane first (a plane nearer the centre cuts more, so the later ones find less to cut), then by those of
+        // the neighbours made after it in the order they came. The eager path (lazy polytopes off) builds at the
+        // chart's creation and clips the later ones as they come: the same clips in the same order, so the same
+        // polytope to the last bit and the same atlas. A chart the search never looks at (made but never popped)
+        // never pays for it. The neighbours made after a build wait in nbrs until the chart is looked at again.
         if (c.pending)
         {
+            rebuildPolytope(c, c.firstNbrs);
             c.pending = false;
-            c.P = std::make_unique<Polytope>(k_, magic::boxFactor * c.r);
-            c.clipped = 0;
         }
         if (!c.P)
             return;
         for (; c.clipped < c.nbrs.size(); ++c.clipped)
         {
             const Neighbour &e = c.nbrs[c.clipped];
+            if (!e.plane)
+                continue;
             differenceInto(c.x, charts_[e.id]->x, d_);
             clipTowards(c, d_, e.rLinked, e.id);
         }
+    }
+
+    void ContinuationPlanner::rebuildPolytope(Chart &c, std::size_t sorted) const
+    {
+        // the box of the current radius clipped by the planes towards nbrs[0, sorted) nearest first (buildPolytope
+        // clips the rest in order). The vertices marked used (their direction was expanded, or given up) keep their
+        // mark: a vertex is named by the ids of the planes tight at it, so a vertex of the new polytope with the same
+        // set (outside the ball) is the same corner, moved at most by the planes that moved
+        usedSets_.clear();
+        if (c.P)
+            for (const std::size_t v : c.P->vertexIds())
+                if (c.P->isUsed(v))
+                {
+                    std::vector<int> t = c.P->tightSet(v);
+                    t.erase(std::unique(t.begin(), t.end()), t.end());
+                    usedSets_.push_back(std::move(t));
+                }
+        c.P = std::make_unique<Polytope>(k_, magic::boxFactor * c.r);
+        c.stale = false;
+        planeNormals_.resize(k_, static_cast<Eigen::Index>(sorted));
+        planeOffsets_.resize(sorted);
+        planeOrder_.resize(sorted);
+        for (std::size_t j = 0; j < sorted; ++j)
+        {
+            const Neighbour &e = c.nbrs[j];
+            differenceInto(c.x, charts_[e.id]->x, d_);
+            auto sj = planeNormals_.col(static_cast<Eigen::Index>(j));
+            sj.noalias() = c.phi.transpose() * d_;
+            const double len = sj.norm();
+            // the plane's distance from the centre (infinite: no plane, as clipTowards skips a zero normal)
+            planeOffsets_[j] =
+                len > 1e-12 && e.plane ? 0.5 * (sj.squaredNorm() + c.r * c.r - e.rLinked * e.rLinked) / len : inf;
+            planeOrder_[j] = static_cast<std::uint32_t>(j);
+        }
+        std::stable_sort(planeOrder_.begin(), planeOrder_.end(),
+                         [&](std::uint32_t a, std::uint32_t b) { return planeOffsets_[a] < planeOffsets_[b]; });
+        for (const std::uint32_t j : planeOrder_)
+            if (planeOffsets_[j] < inf)
+            {
+                const auto sj = planeNormals_.col(j);
+                const double ro = c.nbrs[j].rLinked;
+                c.P->clip(sj, 0.5 * (sj.squaredNorm() + c.r * c.r - ro * ro), c.nbrs[j].id);
+            }
+        c.clipped = static_cast<std::uint32_t>(sorted);
+        if (!usedSets_.empty())
+        {
+            std::sort(usedSets_.begin(), usedSets_.end());
+            for (const std::size_t v : c.P->vertexIds())
+            {
+                if (c.P->vertex(v).norm() <= c.r)
+                    continue;
+                std::vector<int> t = c.P->tightSet(v);
+                t.erase(std::unique(t.begin(), t.end()), t.end());
+                if (std::binary_search(usedSets_.begin(), usedSets_.end(), t))
+                    c.P->markUsed(v);
+            }
+        }
+        // what was kept per vertex or per cell is void: the vertex keys, and a goal step found outside the old cell
+        c.vertexKeysRadius = -1;
+        if (c.goalStepRadius >= 0)
+            c.goalStepSearch = 0;
     }
 
     void ContinuationPlanner::clipWithNeighbours(int j)
@@ -496,11 +560,12 @@ namespace cablenav::planning
             // the edge is checked when the search first relaxes it; a frontier end is never an edge
             const signed char state = (cj.frontier || ck.frontier) ? -1 : 0;
             const double nan = std::numeric_limits<double>::quiet_NaN();
-            cj.nbrs.push_back({nan, ck.r, k, state});
-            ck.nbrs.push_back({nan, cj.r, j, state});
+            const bool plane = sameSheet(cj, ck, d_);
+            cj.nbrs.push_back({nan, ck.r, k, state, plane});
+            ck.nbrs.push_back({nan, cj.r, j, state, plane});
             // cj is still pending (addChart builds it after this). With lazy polytopes a built ck gets the plane when
             // it is next looked at (buildPolytope), else now
-            if (!lazyPolytopes_ && ck.P)
+            if (!lazyPolytopes_ && ck.P && plane)
             {
                 // the difference taken from ck, as buildPolytope takes it (a wrapped angle difference is not exactly
                 // antisymmetric)
@@ -509,6 +574,24 @@ namespace cablenav::planning
                 ck.clipped = static_cast<std::uint32_t>(ck.nbrs.size());
             }
         }
+    }
+
+    bool ContinuationPlanner::sameSheet(const Chart &a, const Chart &b, const Eigen::VectorXd &d) const
+    {
+        // Overlapping balls (|d| < r_a + r_b, d the ambient difference of the centres) separate their cells by the
+        // plane between them in each tangent space, which assumes that each centre lies near the other's tangent
+        // plane. Where M folds back (two sheets of M close in the ambient space, e.g. the two sides of a thin
+        // singularity band), |Φᵀd| is much shorter than |d|, and the plane gives part of a chart's ball to a
+        // neighbour whose ball, in its own tangent space and through its ψ, does not hold it: a hole in the covering,
+        // under a proof of "no path". So the plane separates the two only if d leaves the tangent space of each
+        // (interior) chart by at most α, the largest angle a chart's tangent space may turn towards its child's (a
+        // child's centre leaves its parent's tangent plane by atan(ε / r) at most); otherwise the two stay
+        // neighbours for the graph (their motion is checked like any other) and each sheet is covered by its own.
+        const double len2 = d.squaredNorm(), c2 = std::cos(alpha_) * std::cos(alpha_);
+        for (const Chart *c : {&a, &b})
+            if (c->phi.size() > 0 && (c->phi.transpose() * d).squaredNorm() < c2 * len2)
+                return false;
+        return true;
     }
 
     void ContinuationPlanner::clipTowards(Chart &c, const Eigen::VectorXd &d, double rOther, int id) const
@@ -520,18 +603,65 @@ namespace cablenav::planning
             c.P->clip(s_, 0.5 * (s_.squaredNorm() + c.r * c.r - rOther * rOther), id);
     }
 
-    void ContinuationPlanner::reclipAfterShrink(Chart &c)
+    void ContinuationPlanner::shrinkChart(int i)
     {
-        // the planes towards the neighbours were set for the larger radius: with the smaller one each moves towards
-        // this chart's centre (by (r_old² − r²) / 2 / |s|), so clipping again by the current planes keeps the cell
-        // the power-diagram cell of the current radii (the neighbours' planes are not moved back: a polytope is only
-        // ever clipped)
+        // Chart i's radius r shrinks to r'. The plane between i and a neighbour k, s·x <= (|s|² + r_i² − r_k²) / 2 in
+        // either tangent space, moves towards i's centre: i's own polytope is built again with it (from the smaller
+        // box), so its cell is the power-diagram cell of the current radii. In k's polytope the plane towards i moves
+        // away from k (by (r² − r'²) / 2|s|): the region between the two positions is in neither cell until it goes
+        // back to k. A polytope is only ever clipped, so k is marked stale if that plane was one of its facets (some
+        // vertex tight at it; otherwise moving it changes nothing), and built again before a proof rests on it
+        // (consolidate). Until then k's cell is smaller than it should be, which a found path does not depend on.
+        Chart &c = *charts_[i];
+        c.r *= magic::shrinkFactor;
         for (const Neighbour &e : c.nbrs)
         {
-            const Chart &ck = *charts_[e.id];
-            differenceInto(c.x, ck.x, d_);
-            clipTowards(c, d_, ck.r, e.id);
+            Chart &o = *charts_[e.id];
+            for (Neighbour &back : o.nbrs)
+            {
+                if (back.id != i)
+                    continue;
+                if ((o.P || o.pending) && back.plane)
+                {
+                    // o's polytope as the eager path has it now (built when o was made, every plane since applied
+                    // with the radius of its time, a stale one too), so that both paths decide and go on alike
+                    buildPolytope(o);
+                    if (!o.stale && (o.P->empty() || o.P->isTight(i)))
+                    {
+                        o.stale = true;
+                        stale_.push_back(e.id);
+                    }
+                }
+                back.rLinked = c.r;  // every polytope that has this plane has it now; a rebuild takes the new radius
+            }
         }
+        // every entry's rLinked is its neighbour's current radius (each shrink updates the entries towards it)
+        rebuildPolytope(c, c.nbrs.size());
+    }
+
+    bool ContinuationPlanner::consolidate(Search &s)
+    {
+        // before "no path" rests on the atlas: every stale chart is built again with the planes of the current radii;
+        // one that the search reached and that is open again goes back into the queue (A*: its g stands and g + h is a
+        // lower bound of its vertices' keys; GBF: as it would return). Returns true if some chart is open again.
+        bool again = false;
+        s.grow(charts_.size());
+        std::vector<int> stale;
+        stale.swap(stale_);
+        for (const int o : stale)
+        {
+            Chart &c = *charts_[o];
+            if (!c.stale || !c.P)
+                continue;
+            rebuildPolytope(c, c.nbrs.size());
+            if (!isOpen(o))
+                continue;
+            again = true;  // an unreached one: the next walk of completeSearch expands it
+            if (s.reached[o])
+                push(s, o, strategy_ == Strategy::AStar ? s.g[o] + heuristic(s, o)
+                                                       : heuristic(s, o) * std::pow(beta_, s.returns[o]));
+        }
+        return again;
     }
 
     void ContinuationPlanner::setEdgeState(int c, std::size_t slot, signed char state)
@@ -732,20 +862,7 @@ namespace cablenav::planning
         {
             // the manifold curves away from the tangent plane here: shrink the chart (its box)
             if (c.r * magic::shrinkFactor >= magic::minRadiusFraction * radius_)
-            {
-                c.r *= magic::shrinkFactor;
-                const double h = magic::boxFactor * c.r;
-                s_.setZero();
-                for (unsigned int j = 0; j < k_; ++j)
-                {
-                    s_[j] = 1;
-                    c.P->clip(s_, h, -1);
-                    s_[j] = -1;
-                    c.P->clip(s_, h, -1);
-                    s_[j] = 0;
-                }
-                reclipAfterShrink(c);
-            }
+                shrinkChart(i);
             else if (v != goalStepVertex)
             {
                 // a numeric limit, not evidence: a later "no path" cannot be claimed over this chart
@@ -1439,7 +1556,7 @@ namespace cablenav::planning
         // the search; when its queue runs dry, the charts it could not reach are connected or expanded
         do
             runSearch(s, ptc);
-        while (s.goalChart < 0 && !s.stopped && completeSearch(s, ptc));
+        while (s.goalChart < 0 && !s.stopped && (completeSearch(s, ptc) || consolidate(s)));
     }
 
     ob::PlannerStatus ContinuationPlanner::solve(const ob::PlannerTerminationCondition &ptc)

@@ -291,6 +291,29 @@ namespace cablenav::planning
         return true;
     }
 
+    bool Polytope::isTight(int id) const
+    {
+        std::uint32_t first = noBlock;
+        for (std::size_t i = 0; i < ids_.size(); ++i)
+            if (ids_[i] == id)
+            {
+                first = static_cast<std::uint32_t>(i);
+                break;
+            }
+        if (first == noBlock)
+            return false;
+        for (const std::uint32_t u : alive_)
+        {
+            const Slot &v = slots_[u];
+            const std::uint32_t *t = tightOf(v);
+            // a tight set holds halfspace indices in ascending order
+            for (std::uint32_t j = v.numTight; j-- > 0 && t[j] >= first;)
+                if (ids_[t[j]] == id)
+                    return true;
+        }
+        return false;
+    }
+
     std::size_t Polytope::numHalfspaces() const
     {
         return offsets_.size();

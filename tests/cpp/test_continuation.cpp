@@ -358,8 +358,15 @@ TEST(ContinuationTextbook, ChartRadiiFollowTheCurvatureBothWaysAndCellsKeepTheCu
                 const Eigen::Vector3d d = ck.centre - ci.centre;
                 if (k == i || d.norm() >= ci.radius + ck.radius)
                     continue;
-                ++pairs;
+                // (charts whose difference leaves a tangent space by more than α are not separated by a plane)
+                Eigen::MatrixXd Jk(1, 3);
+                bump->jacobian(ck.centre, Jk);
+                const double ca2 = std::pow(std::cos(t.planner->getAlpha()), 2);
                 const double s2 = d.squaredNorm() - std::pow(nu.dot(d), 2);
+                if (s2 < ca2 * d.squaredNorm() ||
+                    d.squaredNorm() - std::pow(Jk.row(0).normalized().dot(d), 2) < ca2 * d.squaredNorm())
+                    continue;
+                ++pairs;
                 const double b = 0.5 * (s2 + ci.radius * ci.radius - ck.radius * ck.radius);
                 for (const Eigen::VectorXd &x : poly)
                     violations += (x - ci.centre).dot(d) > b + 1e-9;
@@ -598,6 +605,62 @@ TEST(ContinuationGoalSteps, AnExhaustiveAtlasIsAsLargeAndCoversAsWithoutThem)
     }
     std::cout << charts[0] << " charts without goal steps, " << charts[1] << " with\n";
     EXPECT_LE(static_cast<double>(charts[1]), 1.1 * static_cast<double>(charts[0]));
+}
+
+namespace
+{
+    /// two parallel planes z = 0 and z = gap: F = z (z − gap), smooth on both sheets (∂F/∂z = ±gap)
+    class TwoSheetsConstraint : public ob::Constraint
+    {
+    public:
+        explicit TwoSheetsConstraint(double gap) : ob::Constraint(3, 1), gap_(gap)
+        {
+        }
+        void function(const Eigen::Ref<const Eigen::VectorXd> &x, Eigen::Ref<Eigen::VectorXd> out) const override
+        {
+            out[0] = x[2] * (x[2] - gap_);
+        }
+        void jacobian(const Eigen::Ref<const Eigen::VectorXd> &x, Eigen::Ref<Eigen::MatrixXd> out) const override
+        {
+            out << 0, 0, 2 * x[2] - gap_;
+        }
+
+    private:
+        double gap_;
+    };
+}  // namespace
+
+TEST(ContinuationTextbook, ChartsOfTwoSheetsCloserThanTheirBallsDoNotCutEachOthersCells)
+{
+    // Two sheets of M 0.15 apart, charts of radius 0.2: a chart of one sheet overlaps the balls of the other's. The
+    // plane between two such balls, in either tangent space, would give a chart's territory to a chart of the other
+    // sheet, whose ψ never reaches it: holes in the covering. The first query covers the lower sheet (its goal is off
+    // M: a proof); the second covers the upper one on the same atlas. Each proof must rest on a covering of its sheet:
+    // every point of it is found in some chart (findChart: in its ball and reached by its ψ).
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    const double gap = 0.15, half = 0.7;
+    const Eigen::Vector3d lower(0.01, 0.02, 0), upper(-0.03, 0.01, gap), off(0, 0, 2);
+    auto t = makeTextbook(std::make_shared<TwoSheetsConstraint>(gap), lower, off, 0.2,
+                          Eigen::Vector3d(-half, -half, -1), Eigen::Vector3d(half, half, 1));
+    ASSERT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(120.0)), ob::PlannerStatus::ABORT);
+    ASSERT_TRUE(t.planner->provedInfeasible()) << t.planner->lastMessage();
+    ob::ScopedState<> s(t.space), g(t.space);
+    s->as<ob::ConstrainedStateSpace::StateType>()->copy(upper);
+    g->as<ob::ConstrainedStateSpace::StateType>()->copy(off);
+    t.ss->getProblemDefinition()->clearSolutionPaths();
+    t.ss->setStartAndGoalStates(s, g);
+    t.planner->clearQuery();
+    ASSERT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(120.0)), ob::PlannerStatus::ABORT);
+    ASSERT_TRUE(t.planner->provedInfeasible()) << t.planner->lastMessage();
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-0.95 * half, 0.95 * half);
+    for (const double z : {0.0, gap})
+    {
+        int uncovered = 0;
+        for (int i = 0; i < 400; ++i)
+            uncovered += t.planner->findChart(Eigen::Vector3d(u(rng), u(rng), z)) < 0;
+        EXPECT_EQ(uncovered, 0) << "sheet z = " << z << ": points in no chart";
+    }
 }
 
 TEST(ContinuationTextbook, APointOfTheChartFartherThanEpsilonFromItsTangentPlaneIsInTheChart)

@@ -66,7 +66,8 @@ namespace cablenav::planning
     /// motion from its parent was valid (a failed straight motion proves nothing about the region).
     ///
     /// Chart radii follow the curvature both ways: a chart whose child fails the ε / α test shrinks (× shrinkFactor)
-    /// and clips its polytope again by the planes of its smaller radius (reclipAfterShrink), and a child starts with
+    /// and builds its polytope again with the planes of its smaller radius (shrinkChart; a neighbour whose cell the
+    /// old radius cut is built again before "no path" is claimed, consolidate), and a child starts with
     /// the radius at which its parent's step would have reached radiusSafety of ε and α (childRadius) — the full
     /// radius r at once where the step was flat, at least shrinkFactor times the step where it curved.
     ///
@@ -290,8 +291,16 @@ namespace cablenav::planning
         int addChart(const Eigen::VectorXd &x, double r, bool frontier, int parent = -1,
                      const Eigen::MatrixXd *basis = nullptr);
         double childRadius(double step, double deviation, double angle) const;
-        void reclipAfterShrink(Chart &c);
+        /// shrinks chart i's radius (a failed ε / α test): its polytope is built again; neighbours whose cells the
+        /// old radius cut are marked stale
+        void shrinkChart(int i);
+        /// c's polytope from its box: the planes towards nbrs[0, sorted) nearest first, used marks kept
+        void rebuildPolytope(Chart &c, std::size_t sorted) const;
+        /// the stale charts built again; true if the search has reached charts open again (queued)
+        bool consolidate(Search &s);
         void clipTowards(Chart &c, const Eigen::VectorXd &d, double rOther, int id) const;
+        /// the cells of two overlapping charts are separated by the plane between their balls (d: b − a, ambient)
+        bool sameSheet(const Chart &a, const Chart &b, const Eigen::VectorXd &d) const;
         /// the chart's polytope if it is still pending (addChart leaves it so with setLazyPolytopes(true))
         void buildPolytope(Chart &c) const;
         void clipWithNeighbours(int j);
@@ -395,6 +404,11 @@ namespace cablenav::planning
         // (not ColPivHouseholderQR<MatrixXd> / PartialPivLU<MatrixXd>: libompl.so exports its own Eigen 3.3
         // instances of those, whose layout differs from Eigen 3.4's; these types are not among its symbols)
         using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+        mutable Eigen::MatrixXd planeNormals_;  ///< rebuildPolytope: the planes' normals, offsets and order
+        mutable std::vector<double> planeOffsets_;
+        mutable std::vector<std::uint32_t> planeOrder_;
+        mutable std::vector<std::vector<int>> usedSets_;  ///< rebuildPolytope: tight sets of the used vertices
+        std::vector<int> stale_;  ///< charts marked stale since the last consolidate
         mutable Eigen::VectorXd s_;  ///< a plane's normal (clipTowards, also from buildPolytope in const queries)
         Eigen::VectorXd plane_;
         Eigen::MatrixXd basis_;

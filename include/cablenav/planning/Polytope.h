@@ -133,6 +133,11 @@ namespace cablenav::planning
         /// (normalised halfspaces, so tol is a distance).
         bool contains(const Eigen::Ref<const Eigen::VectorXd> &s, double tol = 1e-9) const;
 
+        /// \brief true if some live vertex is tight at a halfspace with this caller's id (the halfspace is a facet, or
+        /// touches the polytope within the tolerance); false if every vertex is strictly inside all of them, so that
+        /// dropping or loosening them would leave the polytope as it is. O(live vertices · tight set).
+        bool isTight(int id) const;
+
         /// \brief Number of recorded halfspaces: the 2k box faces and one per clip() call.
         std::size_t numHalfspaces() const;
 
