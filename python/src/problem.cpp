@@ -416,6 +416,26 @@ namespace cablenav::python
                 },
                 "i"_a)
             .def(
+                "audit_covering",
+                [](const PlanningContext &c, unsigned int samples) {
+                    const auto *cp = c.continuation();
+                    if (!cp)
+                        throw InputError("audit_covering: " + c.spec() + " is not the continuation planner");
+                    if (samples == 0)
+                        throw InputError("audit_covering: samples_per_chart must be positive");
+                    const auto a = cp->auditCovering(samples);
+                    nb::dict d;
+                    d["charts"] = a.charts;
+                    d["points"] = a.points;
+                    d["uncovered"] = a.uncovered;
+                    d["charts_with_uncovered"] = a.chartsWithUncovered;
+                    return d;
+                },
+                "samples_per_chart"_a = 64,
+                "The covering that \"no path\" rests on: points psi(0.999 r u) sampled on the balls of the closed charts "
+                "(valid states only), and how many lie in no other chart (its ball and its psi). A dict: charts, points, "
+                "uncovered, charts_with_uncovered.")
+            .def(
                 "chart_polygon",
                 [](const PlanningContext &c, std::size_t i) {
                     const auto *cp = c.continuation();

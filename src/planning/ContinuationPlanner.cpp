@@ -5,6 +5,7 @@
 #include <deque>
 #include <limits>
 #include <queue>
+#include <random>
 #include <sstream>
 
 #include "cablenav/manifold/LinearAlgebra.h"
@@ -1587,6 +1588,65 @@ namespace cablenav::planning
                 return extractPath(s, points);
             s.restart();
         }
+    }
+
+    ContinuationPlanner::CoverageAudit ContinuationPlanner::auditCovering(unsigned int samplesPerChart) const
+    {
+        CoverageAudit audit;
+        Eigen::VectorXd u(k_), s(k_), x;
+        std::vector<int> near;
+        for (std::size_t o = 0; o < charts_.size(); ++o)
+        {
+            const Chart &c = *charts_[o];
+            if (c.frontier || isOpen(static_cast<int>(o)) || !c.P)
+                continue;
+            ++audit.charts;
+            std::mt19937 rng(static_cast<std::uint32_t>(o));
+            std::normal_distribution<double> gauss;
+            bool any = false;
+            for (unsigned int m = 0; m < samplesPerChart; ++m)
+            {
+                if (k_ == 2)
+                    u << std::cos(2 * M_PI * m / samplesPerChart), std::sin(2 * M_PI * m / samplesPerChart);
+                else
+                    for (unsigned int j = 0; j < k_; ++j)
+                        u[j] = gauss(rng);
+                s = (0.999 * c.r / u.norm()) * u;
+                d_ = c.x;
+                d_.noalias() += c.phi * s;
+                if (!psi(c, s) || !x_.allFinite())
+                    continue;
+                x = x_;
+                wrap(x);
+                if (!stateValid(x))
+                    continue;
+                ++audit.points;
+                query_ = x;
+                near.clear();
+                nn_.nearestR(-1, 2 * maxRadius_ + epsilon_, near);
+                bool covered = false;
+                for (const int j : near)
+                {
+                    if (j < 0 || j == static_cast<int>(o))
+                        continue;
+                    // a frontier chart (invalid centre) holds the points of its ball: at the border of M⁺ the atlas
+                    // stops there, at its resolution
+                    const Chart &cj = *charts_[j];
+                    if (cj.frontier ? distance(cj.x, x) < cj.r : inChart(j, x))
+                    {
+                        covered = true;
+                        break;
+                    }
+                }
+                if (!covered)
+                {
+                    ++audit.uncovered;
+                    any = true;
+                }
+            }
+            audit.chartsWithUncovered += any;
+        }
+        return audit;
     }
 
     ContinuationPlanner::ChartInfo ContinuationPlanner::chartInfo(std::size_t i) const

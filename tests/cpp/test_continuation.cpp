@@ -661,6 +661,10 @@ TEST(ContinuationTextbook, ChartsOfTwoSheetsCloserThanTheirBallsDoNotCutEachOthe
             uncovered += t.planner->findChart(Eigen::Vector3d(u(rng), u(rng), z)) < 0;
         EXPECT_EQ(uncovered, 0) << "sheet z = " << z << ": points in no chart";
     }
+    // the planner's own audit of its closed charts' balls says the same
+    const auto audit = t.planner->auditCovering();
+    EXPECT_GT(audit.points, 1000u);
+    EXPECT_EQ(audit.uncovered, 0u) << "of " << audit.points << " points on " << audit.charts << " closed charts";
 }
 
 TEST(ContinuationTextbook, APointOfTheChartFartherThanEpsilonFromItsTangentPlaneIsInTheChart)
@@ -757,6 +761,25 @@ TEST(PaperNoPath, AStarProvesNoPathWhileTheDiscretizationBaselineIsVerified)
     const auto q = planPaper("robot1_nopath", "rrtconnect:pointwise", 5.0);
     RecordProperty("pointwise_status", q.status);
     EXPECT_FALSE(q.verified);
+}
+
+TEST(PaperNoPath, TheProofRestsOnACoveringOfTheBallsOfItsClosedCharts)
+{
+    // "no path" by exhaustion claims that the start's component is covered: every point of M⁺ on the ball of a closed
+    // chart lies in another chart (its ball and its ψ), or in the ball of a frontier chart at the border. Henderson's
+    // construction leaves slivers where tangent spaces meet (27 of 244,211 points here); the holes of planes between
+    // two sheets and of a shrunk neighbour's old plane (255 of 164,662 points at 258c1a1) must not come back
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    problem::seedRandom(7);
+    problem::PlanningContext ctx(test::loadPaperProblem("robot1_nopath"), "atlas-astar", {{"precheck", "false"}});
+    const auto r = problem::solve(ctx, test::searchLimitFactor * 120.0);
+    ASSERT_EQ(r.status, "Infeasible") << r.message;
+    const auto audit = ctx.continuation()->auditCovering(64);
+    RecordProperty("points", std::to_string(audit.points));
+    RecordProperty("uncovered", std::to_string(audit.uncovered));
+    EXPECT_GT(audit.points, 100000u);
+    EXPECT_LE(audit.uncovered * 10000, 3 * audit.points) << audit.uncovered << " of " << audit.points << " points on "
+                                                     << audit.chartsWithUncovered << " charts in no other chart";
 }
 
 TEST(PaperMultiQuery, SecondQueryInsideTheAtlasNeedsNoNewCharts)

@@ -84,6 +84,22 @@ def test_no_path_query_is_proved_infeasible():
     assert r.charts > 100
 
 
+def test_covering_audit_of_a_proof():
+    # the covering "no path" rests on (ContinuationPlanner::auditCovering): nearly every point sampled on the balls of
+    # the closed charts lies in another chart (slivers where tangent spaces meet aside)
+    pl = cablenav.Planner(ROBOT1_NOPATH, "atlas-astar", seed=1, precheck=False, motion_bounded_steps="false")
+    assert pl.plan().status == "Infeasible"
+    a = pl.context.audit_covering(16)
+    assert set(a) == {"charts", "points", "uncovered", "charts_with_uncovered"}
+    assert a["charts"] > 1000 and a["points"] > 10 * a["charts"]
+    assert a["uncovered"] * 1000 <= a["points"] and a["charts_with_uncovered"] <= a["uncovered"]
+    with pytest.raises(cablenav.InputError, match="samples_per_chart"):
+        pl.context.audit_covering(0)
+    other = cablenav.Planner(ROBOT1_NOPATH, "rrtconnect:pointwise", seed=1, precheck=False)
+    with pytest.raises(cablenav.InputError, match="not the continuation planner"):
+        other.context.audit_covering()
+
+
 def test_naive_discretisation_returns_a_false_path():
     """The paper's point: checking the constraints at discrete points (1 % of the extent) links the two
     components separated by a det J = 0 curve. The verifier catches the path."""

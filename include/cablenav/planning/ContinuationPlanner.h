@@ -267,6 +267,20 @@ namespace cablenav::planning
             int parent = -1;         ///< the chart it was expanded from (-1: a start, goal or query chart)
             double initialRadius = 0;  ///< r_i when the chart was made (it only shrinks afterwards)
         };
+        /// \brief What auditCovering found: points sampled on the balls of closed charts, and those no other chart holds.
+        struct CoverageAudit
+        {
+            std::size_t charts = 0;     ///< closed interior charts sampled
+            std::size_t points = 0;     ///< valid points of M⁺ sampled on their balls
+            std::size_t uncovered = 0;  ///< of those, in no other chart (findChart's test: its ball and its ψ)
+            std::size_t chartsWithUncovered = 0;
+        };
+        /// \brief Checks the covering that "no path" rests on. On each closed interior chart, samplesPerChart points
+        /// ψ(0.999 r u) of its ball's boundary are sampled: evenly spaced u in 2-D, seeded random unit u otherwise.
+        /// Points that are not valid states (beyond the border of M⁺, the frontier's) are skipped. A point is
+        /// covered if another chart holds it: it lies in that chart's ball in its tangent coordinates, and that
+        /// chart's ψ reaches it. A diagnostic: O(charts · samplesPerChart) projections and nearest-neighbour queries.
+        CoverageAudit auditCovering(unsigned int samplesPerChart = 64) const;
         /// \brief Charts whose polytope has been built (with setLazyPolytopes(true), those the search or a query of
         /// the atlas has looked at; chartInfo and chartPolygon build the one they read).
         std::size_t builtPolytopes() const;
