@@ -59,7 +59,6 @@ namespace cablenav::planning
     struct Neighbour
     {
         double cost;       ///< step cost of the edge, NaN until needed
-        double rLinked;    ///< the other chart's radius as this chart's plane towards it uses it (updated when it shrinks)
         int id;
         signed char state; ///< EdgeState
         bool plane;        ///< the cells are separated by the plane between the balls (sameSheet); else only an edge
@@ -478,7 +477,7 @@ namespace cablenav::planning
             if (!e.plane)
                 continue;
             differenceInto(c.x, charts_[e.id]->x, d_);
-            clipTowards(c, d_, e.rLinked, e.id);
+            clipTowards(c, d_, charts_[e.id]->r, e.id);
         }
     }
 
@@ -488,19 +487,21 @@ namespace cablenav::planning
         // clips the rest in order). The vertices marked used (their direction was expanded, or given up) keep their
         // mark: a vertex is named by the ids of the planes tight at it, so a vertex of the new polytope with the same
         // set (outside the ball) is the same corner, moved at most by the planes that moved
+        auto tightIds = [&c](std::size_t v) {
+            std::vector<int> t = c.P->tightSet(v);
+            t.erase(std::unique(t.begin(), t.end()), t.end());
+            return t;
+        };
         usedSets_.clear();
         if (c.P)
             for (const std::size_t v : c.P->vertexIds())
                 if (c.P->isUsed(v))
-                {
-                    std::vector<int> t = c.P->tightSet(v);
-                    t.erase(std::unique(t.begin(), t.end()), t.end());
-                    usedSets_.push_back(std::move(t));
-                }
+                    usedSets_.push_back(tightIds(v));
         c.P = std::make_unique<Polytope>(k_, magic::boxFactor * c.r);
         c.stale = false;
         planeNormals_.resize(k_, static_cast<Eigen::Index>(sorted));
         planeOffsets_.resize(sorted);
+        planeKeys_.resize(sorted);
         planeOrder_.resize(sorted);
         for (std::size_t j = 0; j < sorted; ++j)
         {
@@ -509,20 +510,17 @@ namespace cablenav::planning
             auto sj = planeNormals_.col(static_cast<Eigen::Index>(j));
             sj.noalias() = c.phi.transpose() * d_;
             const double len = sj.norm();
-            // the plane's distance from the centre (infinite: no plane, as clipTowards skips a zero normal)
-            planeOffsets_[j] =
-                len > 1e-12 && e.plane ? 0.5 * (sj.squaredNorm() + c.r * c.r - e.rLinked * e.rLinked) / len : inf;
+            // the clip's offset, and the plane's distance from the centre as the key (none: no plane, as clipTowards
+            // skips a zero normal)
+            planeOffsets_[j] = planeOffset(sj, c.r, charts_[e.id]->r);
+            planeKeys_[j] = len > 1e-12 && e.plane ? planeOffsets_[j] / len : inf;
             planeOrder_[j] = static_cast<std::uint32_t>(j);
         }
         std::stable_sort(planeOrder_.begin(), planeOrder_.end(),
-                         [&](std::uint32_t a, std::uint32_t b) { return planeOffsets_[a] < planeOffsets_[b]; });
+                         [&](std::uint32_t a, std::uint32_t b) { return planeKeys_[a] < planeKeys_[b]; });
         for (const std::uint32_t j : planeOrder_)
-            if (planeOffsets_[j] < inf)
-            {
-                const auto sj = planeNormals_.col(j);
-                const double ro = c.nbrs[j].rLinked;
-                c.P->clip(sj, 0.5 * (sj.squaredNorm() + c.r * c.r - ro * ro), c.nbrs[j].id);
-            }
+            if (planeKeys_[j] < inf)
+                c.P->clip(planeNormals_.col(j), planeOffsets_[j], c.nbrs[j].id);
         c.clipped = static_cast<std::uint32_t>(sorted);
         if (!usedSets_.empty())
         {
@@ -531,9 +529,7 @@ namespace cablenav::planning
             {
                 if (c.P->vertex(v).norm() <= c.r)
                     continue;
-                std::vector<int> t = c.P->tightSet(v);
-                t.erase(std::unique(t.begin(), t.end()), t.end());
-                if (std::binary_search(usedSets_.begin(), usedSets_.end(), t))
+                if (std::binary_search(usedSets_.begin(), usedSets_.end(), tightIds(v)))
                     c.P->markUsed(v);
             }
         }
@@ -562,8 +558,8 @@ namespace cablenav::planning
             const signed char state = (cj.frontier || ck.frontier) ? -1 : 0;
             const double nan = std::numeric_limits<double>::quiet_NaN();
             const bool plane = sameSheet(cj, ck, d_);
-            cj.nbrs.push_back({nan, ck.r, k, state, plane});
-            ck.nbrs.push_back({nan, cj.r, j, state, plane});
+            cj.nbrs.push_back({nan, k, state, plane});
+            ck.nbrs.push_back({nan, j, state, plane});
             // cj is still pending (addChart builds it after this). With lazy polytopes a built ck gets the plane when
             // it is next looked at (buildPolytope), else now
             if (!lazyPolytopes_ && ck.P && plane)
@@ -601,7 +597,7 @@ namespace cablenav::planning
         // s = Φ_cᵀ d, d the ambient difference from c's centre to the other's
         s_.noalias() = c.phi.transpose() * d;
         if (s_.norm() > 1e-12)
-            c.P->clip(s_, 0.5 * (s_.squaredNorm() + c.r * c.r - rOther * rOther), id);
+            c.P->clip(s_, planeOffset(s_, c.r, rOther), id);
     }
 
     void ContinuationPlanner::shrinkChart(int i)
@@ -614,7 +610,6 @@ namespace cablenav::planning
         // vertex tight at it; otherwise moving it changes nothing), and built again before a proof rests on it
         // (consolidate). Until then k's cell is smaller than it should be, which a found path does not depend on.
         Chart &c = *charts_[i];
-        c.r *= magic::shrinkFactor;
         for (const Neighbour &e : c.nbrs)
         {
             Chart &o = *charts_[e.id];
@@ -625,7 +620,8 @@ namespace cablenav::planning
                 if ((o.P || o.pending) && back.plane)
                 {
                     // o's polytope as the eager path has it now (built when o was made, every plane since applied
-                    // with the radius of its time, a stale one too), so that both paths decide and go on alike
+                    // with the radius of its time, a stale one too: i's is still the old one), so that both paths
+                    // decide and go on alike; every plane o waits for afterwards takes i's new radius
                     buildPolytope(o);
                     if (!o.stale && (o.P->empty() || o.P->isTight(i)))
                     {
@@ -633,10 +629,9 @@ namespace cablenav::planning
                         stale_.push_back(e.id);
                     }
                 }
-                back.rLinked = c.r;  // every polytope that has this plane has it now; a rebuild takes the new radius
             }
         }
-        // every entry's rLinked is its neighbour's current radius (each shrink updates the entries towards it)
+        c.r *= magic::shrinkFactor;
         rebuildPolytope(c, c.nbrs.size());
     }
 

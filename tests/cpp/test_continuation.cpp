@@ -83,6 +83,17 @@ namespace
         std::shared_ptr<ContinuationPlanner> planner;
     };
 
+    /// a new query on the same atlas: start and goal (ambient), the previous solution and the planner's query dropped
+    void newQuery(Textbook &t, const Eigen::VectorXd &start, const Eigen::VectorXd &goal)
+    {
+        ob::ScopedState<> s(t.space), g(t.space);
+        s->as<ob::ConstrainedStateSpace::StateType>()->copy(start);
+        g->as<ob::ConstrainedStateSpace::StateType>()->copy(goal);
+        t.ss->getProblemDefinition()->clearSolutionPaths();
+        t.ss->setStartAndGoalStates(s, g);
+        t.planner->clearQuery();
+    }
+
     /// OMPL motion validator from a predicate on the two ambient end points
     class PredicateMotionValidator : public ob::MotionValidator
     {
@@ -644,12 +655,7 @@ TEST(ContinuationTextbook, ChartsOfTwoSheetsCloserThanTheirBallsDoNotCutEachOthe
                           Eigen::Vector3d(-half, -half, -1), Eigen::Vector3d(half, half, 1));
     ASSERT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(120.0)), ob::PlannerStatus::ABORT);
     ASSERT_TRUE(t.planner->provedInfeasible()) << t.planner->lastMessage();
-    ob::ScopedState<> s(t.space), g(t.space);
-    s->as<ob::ConstrainedStateSpace::StateType>()->copy(upper);
-    g->as<ob::ConstrainedStateSpace::StateType>()->copy(off);
-    t.ss->getProblemDefinition()->clearSolutionPaths();
-    t.ss->setStartAndGoalStates(s, g);
-    t.planner->clearQuery();
+    newQuery(t, upper, off);
     ASSERT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(120.0)), ob::PlannerStatus::ABORT);
     ASSERT_TRUE(t.planner->provedInfeasible()) << t.planner->lastMessage();
     std::mt19937 rng(3);
@@ -1020,12 +1026,7 @@ TEST(ContinuationGoal, CoveringChartWhoseMotionToTheGoalIsInvalidIsNotTheConnect
     for (const auto &[a, b] : {std::pair<Eigen::VectorXd, Eigen::VectorXd>{start, behind}, {behind, start}})
     {
         SCOPED_TRACE(a[0] == 1 ? "second query, to the point behind the wall" : "third query, back from it");
-        ob::ScopedState<> s(t.space), g(t.space);
-        s->as<ob::ConstrainedStateSpace::StateType>()->copy(a);
-        g->as<ob::ConstrainedStateSpace::StateType>()->copy(b);
-        t.ss->getProblemDefinition()->clearSolutionPaths();
-        t.ss->setStartAndGoalStates(s, g);
-        t.planner->clearQuery();
+        newQuery(t, a, b);
         ASSERT_EQ(t.ss->solve(ob::timedPlannerTerminationCondition(120.0)), ob::PlannerStatus::EXACT_SOLUTION)
             << t.planner->lastMessage();
         expectPathAvoidsTheWall(t.ss->getSolutionPath(), a, b);

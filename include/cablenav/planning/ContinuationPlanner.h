@@ -313,6 +313,12 @@ namespace cablenav::planning
         /// the stale charts built again; true if the search has reached charts open again (queued)
         bool consolidate(Search &s);
         void clipTowards(Chart &c, const Eigen::VectorXd &d, double rOther, int id) const;
+        /// the offset b of the plane s·x <= b between a ball of radius r and one of radius rOther at s (tangent space)
+        template <class Vector>
+        static double planeOffset(const Vector &s, double r, double rOther)
+        {
+            return 0.5 * (s.squaredNorm() + r * r - rOther * rOther);
+        }
         /// the cells of two overlapping charts are separated by the plane between their balls (d: b − a, ambient)
         bool sameSheet(const Chart &a, const Chart &b, const Eigen::VectorXd &d) const;
         /// the chart's polytope if it is still pending (addChart leaves it so with setLazyPolytopes(true))
@@ -418,8 +424,8 @@ namespace cablenav::planning
         // (not ColPivHouseholderQR<MatrixXd> / PartialPivLU<MatrixXd>: libompl.so exports its own Eigen 3.3
         // instances of those, whose layout differs from Eigen 3.4's; these types are not among its symbols)
         using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-        mutable Eigen::MatrixXd planeNormals_;  ///< rebuildPolytope: the planes' normals, offsets and order
-        mutable std::vector<double> planeOffsets_;
+        mutable Eigen::MatrixXd planeNormals_;  ///< rebuildPolytope: the planes' normals, offsets, sort keys and order
+        mutable std::vector<double> planeOffsets_, planeKeys_;
         mutable std::vector<std::uint32_t> planeOrder_;
         mutable std::vector<std::vector<int>> usedSets_;  ///< rebuildPolytope: tight sets of the used vertices
         std::vector<int> stale_;  ///< charts marked stale since the last consolidate
