@@ -67,6 +67,7 @@ add_library(cablenav_manifold
   src/manifold/Factory.cpp
   src/manifold/PoseMotionChecker.cpp
   src/manifold/StateCoordinates.cpp
+  src/manifold/ConstrainedSpaces.cpp
   src/manifold/NavigationValidityChecker.cpp
   src/manifold/StagedMotionValidator.cpp
   src/manifold/PoseSpaceMotionValidator.cpp

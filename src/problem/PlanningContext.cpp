@@ -11,6 +11,7 @@
 #include <ompl/base/spaces/constraint/TangentBundleStateSpace.h>
 
 #include "cablenav/Errors.h"
+#include "cablenav/manifold/ConstrainedSpaces.h"
 #include "cablenav/manifold/MotionCoordinateProjection.h"
 #include "cablenav/manifold/NavigationConstraint.h"
 #include "cablenav/manifold/NavigationValidityChecker.h"
@@ -98,15 +99,15 @@ namespace cablenav::problem
         switch (spec_.space)
         {
             case SpaceKind::Atlas:
-                space_ = std::make_shared<ob::AtlasStateSpace>(rv, constraint_);
+                space_ = std::make_shared<manifold::SanityCheckedSpace<ob::AtlasStateSpace>>(rv, constraint_);
                 si = std::make_shared<ob::ConstrainedSpaceInformation>(space_);
                 break;
             case SpaceKind::Projected:
-                space_ = std::make_shared<ob::ProjectedStateSpace>(rv, constraint_);
+                space_ = std::make_shared<manifold::SanityCheckedSpace<ob::ProjectedStateSpace>>(rv, constraint_);
                 si = std::make_shared<ob::ConstrainedSpaceInformation>(space_);
                 break;
             default:
-                space_ = std::make_shared<ob::TangentBundleStateSpace>(rv, constraint_);
+                space_ = std::make_shared<manifold::SanityCheckedSpace<ob::TangentBundleStateSpace>>(rv, constraint_);
                 si = std::make_shared<ob::TangentBundleSpaceInformation>(space_);
                 break;
         }

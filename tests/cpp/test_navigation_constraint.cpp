@@ -9,7 +9,9 @@
 #include "TestUtil.h"
 #include "cablenav/Errors.h"
 #include "cablenav/manifold/NavigationConstraint.h"
+#include "cablenav/manifold/ConstrainedSpaces.h"
 #include "cablenav/manifold/PoseMotionChecker.h"
+#include "cablenav/problem/Planning.h"
 #include "cablenav/problem/PlanningContext.h"
 
 using namespace cablenav;
@@ -394,4 +396,78 @@ TEST(PoseMotionChecker, DoesNotJumpTheBandAlongASingularityCurve)
     }
     EXPECT_GT(crossings, 0);
     EXPECT_GT(jumpedBySamples, 0) << "equal steps see every band: the pairs do not test a jump";
+}
+
+namespace
+{
+    /// the reduced constraint with one Jacobian entry 1 % off: what a sanity check has to catch
+    class OneEntryOff : public ReducedNavigationConstraint
+    {
+    public:
+        using ReducedNavigationConstraint::ReducedNavigationConstraint;
+        void jacobian(const Eigen::Ref<const Eigen::VectorXd> &x, Eigen::Ref<Eigen::MatrixXd> out) const override
+        {
+            ReducedNavigationConstraint::jacobian(x, out);
+            out(14, 1) *= 1.01;
+        }
+    };
+}  // namespace
+
+TEST(ConstrainedSpaces, TheJacobianCheckPassesTheAnalyticJacobianAndCatchesAWrongEntry)
+{
+    // OMPL 1.5.2's check (|J - N|_F against the projection tolerance 1e-8) fails for every Jacobian of this size:
+    // its difference quotients are off by about 1e-7 of an entry. jacobianDeviation compares entry by entry, with
+    // the best of six steps.
+    std::mt19937 rng(31);
+    for (const auto &c : cases())
+    {
+        ReducedNavigationConstraint con(c.pb.model, c.motion, problem::makeClearance(c.pb));
+        OneEntryOff wrong(c.pb.model, c.motion, problem::makeClearance(c.pb));
+        for (const auto &y : feasibleSamples(c, rng, 4, 0.2))
+        {
+            Eigen::VectorXd x(con.getAmbientDimension());
+            con.lift(y, x);
+            Eigen::MatrixXd a(con.getCoDimension(), con.getAmbientDimension()), n = a;
+            con.jacobian(x, a);
+            con.ompl::base::Constraint::jacobian(x, n);
+            EXPECT_GT((a - n).norm(), con.getTolerance()) << c.name << ": OMPL's own check would pass here";
+            EXPECT_LE(jacobianDeviation(con, x), jacobianCheckTolerance) << c.name;
+            std::string where;
+            EXPECT_GT(jacobianDeviation(wrong, x, &where), 1e-3) << c.name;
+            EXPECT_EQ(where.rfind("row 14, column 1 ", 0), 0u) << where;
+        }
+    }
+    // a state OMPL's atlas sampler returned on Robot 1 (clamped to the bounds θ = π and s = 1, |F| ≈ 7e6 next to
+    // a singularity): the smallest steps are noise there (the φ column's quotient with h = 1e-8 is off by 1.6 %),
+    // the larger ones agree to 1e-6
+    auto c = cases()[0];
+    ReducedNavigationConstraint con(c.pb.model, c.motion, problem::makeClearance(c.pb));
+    Eigen::VectorXd x(26);
+    x << 3.46358, M_PI, 0.00279767, 0.00344553, 0.00294177, 0.00386598, 0.0023389, 0.00262933, 0.00701463,
+        0.00476714, 0.00624733, 0.00414364, 0.013803, 0.008356, 0.0204964, 0.00839658, 0.00616546, 0.00278109, 1,
+        0.00509406, 0.00227743, 0.00272564, 0.00313041, 0.00813999, 0.00210323, 0.00346424;
+    EXPECT_LE(jacobianDeviation(con, x), jacobianCheckTolerance);
+}
+
+TEST(ConstrainedSpaces, EverySpaceChecksItsJacobianEntryByEntry)
+{
+    // the spaces the contexts make run the check above in sanityChecks(), which OMPL's printProperties (every
+    // benchmark log) calls; OMPL's other checks follow it
+    problem::seedRandom(5);
+    const auto pb = test::loadPaperProblem("robot1_qs_qg");
+    for (const char *spec : {"rrtconnect:atlas", "rrtconnect:projected", "rrtconnect:tangent-bundle"})
+    {
+        problem::PlanningContext ctx(pb, spec);
+        const auto &space = *ctx.setup()->getStateSpace()->as<ompl::base::ConstrainedStateSpace>();
+        EXPECT_NO_THROW(checkJacobianOnSamples(space, 100)) << spec;
+        try
+        {
+            space.sanityChecks();
+        }
+        catch (const ompl::Exception &e)
+        {
+            // OMPL's samplers clamp to the bounds after projecting (docs/decisions.md): that check may fail
+            EXPECT_EQ(std::string(e.what()).find("Jacobian"), std::string::npos) << spec << ": " << e.what();
+        }
+    }
 }
