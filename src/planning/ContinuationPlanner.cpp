@@ -103,6 +103,9 @@ namespace cablenav::planning
         std::vector<double> g, key, h;
         std::vector<char> reached;
         std::vector<int> returns;
+        /// A*: the chart whose relaxation gave g its value through an edge not checked yet (-1: none); the edge is
+        /// checked when the chart is popped (settle)
+        std::vector<int> via;
         std::uint64_t id = 0;              ///< distinguishes the searches of one planner (the goals may differ)
         std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>> open;
 
@@ -113,6 +116,7 @@ namespace cablenav::planning
             std::fill(key.begin(), key.end(), inf);
             std::fill(reached.begin(), reached.end(), 0);
             std::fill(returns.begin(), returns.end(), 0);
+            std::fill(via.begin(), via.end(), -1);
             open = {};
             goalChart = goalIndex = -1;
             g[startChart] = 0;
@@ -128,6 +132,7 @@ namespace cablenav::planning
             h.resize(n, std::numeric_limits<double>::quiet_NaN());
             reached.resize(n, 0);
             returns.resize(n, 0);
+            via.resize(n, -1);
         }
     };
 
@@ -1174,7 +1179,9 @@ namespace cablenav::planning
 
     void ContinuationPlanner::relax(Search &s, int c)
     {
-        // A*: g + w (the edge is checked only if it would improve g); GBF: reach and push by h
+        // A*: g + w; an edge not checked yet is checked only when its end is popped with it as its best way (settle:
+        // lazy edge evaluation, as in Lazy Weighted A*), a known valid one reaches at once; GBF: check, reach and
+        // push by h
         for (std::size_t slot = 0; slot < charts_[c]->nbrs.size(); ++slot)
         {
             const Neighbour &e = charts_[c]->nbrs[slot];
@@ -1185,10 +1192,16 @@ namespace cablenav::planning
             if (strategy_ == Strategy::AStar)
             {
                 const double w = edgeCost(c, slot);
-                if (s.g[c] + w < s.g[nb] && edgeValid(c, slot))
+                if (s.g[c] + w < s.g[nb] && (e.state == uncheckedEdge || edgeValid(c, slot)))
                 {
                     s.g[nb] = s.g[c] + w;
-                    s.reached[nb] = 1;
+                    if (e.state == uncheckedEdge)
+                        s.via[nb] = c;
+                    else
+                    {
+                        s.reached[nb] = 1;
+                        s.via[nb] = -1;
+                    }
                     push(s, nb, s.g[nb] + heuristic(s, nb));
                 }
             }
@@ -1199,6 +1212,54 @@ namespace cablenav::planning
                 push(s, nb, heuristic(s, nb));
             }
         }
+    }
+
+    bool ContinuationPlanner::settle(Search &s, int c)
+    {
+        // c was popped with g through the unchecked edge from s.via[c]. Valid: c is reached with that g. Invalid: g
+        // is the best other way, from a reached neighbour whose edge is not known to be invalid; if that edge is
+        // valid, c is reached and waits with its new key, if it is unchecked c waits for it likewise; with none, c
+        // is unreached (completeSearch covers it). Returns true if c is reached with the key it was popped with.
+        const int p = s.via[c];
+        if (p < 0)
+            return s.reached[c];  // false: an entry left from before its edges failed
+        s.via[c] = -1;
+        const auto &pn = charts_[p]->nbrs;
+        for (std::size_t slot = 0; slot < pn.size(); ++slot)
+            if (pn[slot].id == c)
+            {
+                if (edgeValid(p, slot))
+                {
+                    s.reached[c] = 1;
+                    return true;
+                }
+                break;
+            }
+        double best = inf;
+        int bp = -1;
+        std::size_t bslot = 0;
+        const auto &cn = charts_[c]->nbrs;
+        for (std::size_t slot = 0; slot < cn.size(); ++slot)
+        {
+            const int q = cn[slot].id;
+            if (cn[slot].state < 0 || q >= static_cast<int>(s.reached.size()) || !s.reached[q] || s.via[q] >= 0)
+                continue;
+            if (const double v = s.g[q] + edgeCost(c, slot); v < best)
+            {
+                best = v;
+                bp = q;
+                bslot = slot;
+            }
+        }
+        s.g[c] = best;
+        if (bp < 0)
+            return false;
+        if (cn[bslot].state == uncheckedEdge)
+            s.via[c] = bp;
+        else
+            s.reached[c] = 1;
+        push(s, c, best + heuristic(s, c));
+        return false;
     }
 
     bool ContinuationPlanner::limitHit(Search &s, const ob::PlannerTerminationCondition &ptc)
@@ -1246,6 +1307,13 @@ namespace cablenav::planning
         if (goalIn(s, child) < 0)
             return false;
         relax(s, c);
+        if (!s.reached[child] && s.via[child] == c)
+        {
+            // the goal's chart: its edge now (settle; another way leaves it waiting in the queue)
+            s.key[child] = inf;
+            if (!settle(s, child))
+                return false;
+        }
         if (!s.reached[child])
             return false;
         s.goalIndex = goalIn(s, child);
@@ -1259,9 +1327,11 @@ namespace cablenav::planning
         {
             auto [k, c] = s.open.top();
             s.open.pop();
-            if (k > s.key[c])
-                continue;  // stale
+            if (k != s.key[c])
+                continue;  // an older entry: the chart was pushed again since, or popped (key inf)
             s.key[c] = inf;
+            if (!settle(s, c))
+                continue;
             if ((s.goalIndex = goalIn(s, c)) >= 0)
             {
                 s.goalChart = c;

@@ -437,6 +437,7 @@ namespace
         std::size_t charts = 0;
         double cost = 0;    ///< of the graph path (no smoothing)
         double excess = 0;  ///< largest |x - start| + |x - goal| over the charts made, minus the path's cost
+        std::size_t edgeChecks = 0;
     };
 
     /// A* around a disc (|x, y| < 0.5, invalid states and motions) on the plane, from (-1.5, 0.05) to (1.5, 0)
@@ -467,6 +468,7 @@ namespace
             out.cost += (PredicateMotionValidator::vec(path.getState(k)) -
                          PredicateMotionValidator::vec(path.getState(k - 1))).norm();
         out.charts = t.planner->chartCount();
+        out.edgeChecks = t.planner->edgeChecks();
         out.excess = -std::numeric_limits<double>::infinity();
         for (std::size_t i = 0; i < out.charts; ++i)
         {
@@ -489,13 +491,19 @@ TEST(ContinuationAStar, PartialExpansionMakesOnlyChartsWhoseKeysStayBelowThePath
     const PlaneRun full = planeAroundADisc(false, r), partial = planeAroundADisc(true, r);
     RecordProperty("charts_full", static_cast<int>(full.charts));
     RecordProperty("charts_partial", static_cast<int>(partial.charts));
-    EXPECT_GT(full.excess, r) << "full expansion makes charts beyond the path's ellipse";
+    // the bound partial expansion keeps, which full expansion breaks (0.020 here; 0.148 while the queue processed a
+    // chart's older entries again: the atlases differ, and how far beyond the ellipse is chaotic)
+    EXPECT_GT(full.excess, 0.1 * r) << "full expansion makes charts beyond the path's ellipse";
     EXPECT_LE(partial.excess, 0.1 * r) << "a chart whose key exceeds the path's cost was made";
+    // A* checks an edge when its end is popped with it as its best way (settle), not at every relaxation that
+    // improves g: expanded all at once, a chart is popped about once, and the charts made but never popped need no
+    // edge (252 checks for 340 charts here; checked at each improvement of g, 473 on the same atlas)
+    EXPECT_LT(full.edgeChecks, full.charts) << "edges checked before their end was popped";
     EXPECT_LT(partial.charts, full.charts * 2 / 3);
     EXPECT_LE(partial.cost, full.cost * 1.02);
-    std::cout << "full: " << full.charts << " charts, cost " << full.cost << ", excess " << full.excess
-              << "; partial: " << partial.charts << " charts, cost " << partial.cost << ", excess " << partial.excess
-              << "\n";
+    std::cout << "full: " << full.charts << " charts, cost " << full.cost << ", excess " << full.excess << ", "
+              << full.edgeChecks << " edge checks; partial: " << partial.charts << " charts, cost " << partial.cost
+              << ", excess " << partial.excess << ", " << partial.edgeChecks << " edge checks\n";
 }
 
 namespace

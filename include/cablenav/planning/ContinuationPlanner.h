@@ -367,6 +367,7 @@ namespace cablenav::planning
         double edgeCost(int c, std::size_t slot);
         void push(Search &s, int c, double key);
         void relax(Search &s, int c);
+        bool settle(Search &s, int c);
         bool limitHit(Search &s, const ompl::base::PlannerTerminationCondition &ptc);
         void connectCoveredGoal(Search &s);
         /// a new interior child of c holds a goal: c's edges are relaxed, and if the child is reached it becomes the
