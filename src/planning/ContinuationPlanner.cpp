@@ -106,6 +106,8 @@ namespace cablenav::planning
         /// A*: the chart whose relaxation gave g its value through an edge not checked yet (-1: none); the edge is
         /// checked when the chart is popped (settle)
         std::vector<int> via;
+        /// A*: g along checked, valid edges (inf until reached); g is below it while an unchecked way is pending
+        std::vector<double> gValid;
         std::uint64_t id = 0;              ///< distinguishes the searches of one planner (the goals may differ)
         std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>> open;
 
@@ -117,9 +119,11 @@ namespace cablenav::planning
             std::fill(reached.begin(), reached.end(), 0);
             std::fill(returns.begin(), returns.end(), 0);
             std::fill(via.begin(), via.end(), -1);
+            std::fill(gValid.begin(), gValid.end(), inf);
             open = {};
             goalChart = goalIndex = -1;
             g[startChart] = 0;
+            gValid[startChart] = 0;
             reached[startChart] = 1;
         }
 
@@ -133,6 +137,7 @@ namespace cablenav::planning
             reached.resize(n, 0);
             returns.resize(n, 0);
             via.resize(n, -1);
+            gValid.resize(n, inf);
         }
     };
 
@@ -1141,7 +1146,7 @@ namespace cablenav::planning
             return ob::PlannerStatus::INVALID_START;
         }
         s.grow(charts_.size());
-        s.g[s.startChart] = 0;
+        s.g[s.startChart] = s.gValid[s.startChart] = 0;
         s.reached[s.startChart] = 1;
         return ob::PlannerStatus::UNKNOWN;
     }
@@ -1192,23 +1197,26 @@ namespace cablenav::planning
             if (strategy_ == Strategy::AStar)
             {
                 const double w = edgeCost(c, slot);
-                if (s.g[c] + w < s.g[nb] && (e.state == uncheckedEdge || edgeValid(c, slot)))
+                if (!(s.g[c] + w < s.g[nb]))
+                    continue;
+                if (e.state == uncheckedEdge)
                 {
-                    s.g[nb] = s.g[c] + w;
-                    if (e.state == uncheckedEdge)
-                        s.via[nb] = c;
-                    else
-                    {
-                        s.reached[nb] = 1;
-                        s.via[nb] = -1;
-                    }
+                    s.g[nb] = s.g[c] + w;  // tentative (c's own g is one of checked edges: it was settled)
+                    s.via[nb] = c;
+                    push(s, nb, s.g[nb] + heuristic(s, nb));
+                }
+                else if (edgeValid(c, slot))
+                {
+                    s.g[nb] = s.gValid[nb] = s.g[c] + w;
+                    s.reached[nb] = 1;
+                    s.via[nb] = -1;
                     push(s, nb, s.g[nb] + heuristic(s, nb));
                 }
             }
             else if (!s.reached[nb] && edgeValid(c, slot))
             {
                 s.reached[nb] = 1;
-                s.g[nb] = s.g[c] + edgeCost(c, slot);
+                s.g[nb] = s.gValid[nb] = s.g[c] + edgeCost(c, slot);
                 push(s, nb, heuristic(s, nb));
             }
         }
@@ -1217,9 +1225,10 @@ namespace cablenav::planning
     bool ContinuationPlanner::settle(Search &s, int c)
     {
         // c was popped with g through the unchecked edge from s.via[c]. Valid: c is reached with that g. Invalid: g
-        // is the best other way, from a reached neighbour whose edge is not known to be invalid; if that edge is
-        // valid, c is reached and waits with its new key, if it is unchecked c waits for it likewise; with none, c
-        // is unreached (completeSearch covers it). Returns true if c is reached with the key it was popped with.
+        // becomes the best other way: c's own way of checked edges if it is reached, or a way from a reached
+        // neighbour (its g of checked edges) whose edge is not known to be invalid; c waits in the queue with it (an
+        // unchecked edge waits to be checked likewise). With none, c stays unreached (completeSearch covers it).
+        // Returns true if c is reached with the g it was popped with.
         const int p = s.via[c];
         if (p < 0)
             return s.reached[c];  // false: an entry left from before its edges failed
@@ -1231,20 +1240,21 @@ namespace cablenav::planning
                 if (edgeValid(p, slot))
                 {
                     s.reached[c] = 1;
+                    s.gValid[c] = s.g[c];
                     return true;
                 }
                 break;
             }
-        double best = inf;
+        double best = s.gValid[c];  // inf unless reached
         int bp = -1;
         std::size_t bslot = 0;
         const auto &cn = charts_[c]->nbrs;
         for (std::size_t slot = 0; slot < cn.size(); ++slot)
         {
             const int q = cn[slot].id;
-            if (cn[slot].state < 0 || q >= static_cast<int>(s.reached.size()) || !s.reached[q] || s.via[q] >= 0)
+            if (cn[slot].state < 0 || q >= static_cast<int>(s.reached.size()) || !s.reached[q])
                 continue;
-            if (const double v = s.g[q] + edgeCost(c, slot); v < best)
+            if (const double v = s.gValid[q] + edgeCost(c, slot); v < best)
             {
                 best = v;
                 bp = q;
@@ -1252,12 +1262,15 @@ namespace cablenav::planning
             }
         }
         s.g[c] = best;
-        if (bp < 0)
+        if (!std::isfinite(best))
             return false;
-        if (cn[bslot].state == uncheckedEdge)
+        if (bp >= 0 && cn[bslot].state == uncheckedEdge)
             s.via[c] = bp;
         else
+        {
             s.reached[c] = 1;
+            s.gValid[c] = best;
+        }
         push(s, c, best + heuristic(s, c));
         return false;
     }
@@ -1438,7 +1451,7 @@ namespace cablenav::planning
                     if (s.reached[nb] && s.key[nb] == inf && edgeValid(c, slot))
                     {
                         s.reached[c] = 1;
-                        s.g[c] = s.g[nb] + edgeCost(c, slot);
+                        s.g[c] = s.gValid[c] = s.gValid[nb] + edgeCost(c, slot);
                         push(s, c, strategy_ == Strategy::AStar ? s.g[c] + heuristic(s, c) : heuristic(s, c));
                         pushed = true;
                     }
