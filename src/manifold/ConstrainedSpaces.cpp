@@ -56,20 +56,19 @@ namespace cablenav::manifold
         auto sampler = space.allocStateSampler();
         ompl::base::State *s = space.allocState();
         double worst = 0;
-        std::string where;
         Eigen::VectorXd at;
         for (unsigned int k = 0; k < count; ++k)
         {
             sampler->sampleUniform(s);
             const Eigen::VectorXd x = *s->as<ompl::base::ConstrainedStateSpace::StateType>();
-            std::string w;
-            const double d = jacobianDeviation(constraint, x, &w);
-            if (d > worst)
-                worst = d, where = w, at = x;
+            if (const double d = jacobianDeviation(constraint, x); d > worst)
+                worst = d, at = x;
         }
         space.freeState(s);
         if (worst > jacobianCheckTolerance)
         {
+            std::string where;  // the worst state's entry, described once
+            jacobianDeviation(constraint, at, &where);
             std::ostringstream msg;
             msg << "Constraint Jacobian deviates from numerical approximation: |J - N| / (1 + |N|) = " << worst
                 << " > " << jacobianCheckTolerance << " at " << where << ", state [" << at.transpose() << "]";
