@@ -78,6 +78,7 @@ add_library(cablenav::manifold ALIAS cablenav_manifold)
 
 # planning: the continuation planner (A*, GBF) on OMPL's atlas, its polytopes
 add_library(cablenav_planning
+  src/planning/ChartGrid.cpp
   src/planning/Polytope.cpp
   src/planning/ContinuationPlanner.cpp
   src/planning/LazyConfirmationPlanner.cpp

@@ -178,10 +178,6 @@ namespace cablenav::planning
         declareParam<bool>("lazy_polytopes", this, &ContinuationPlanner::setLazyPolytopes,
                            &ContinuationPlanner::getLazyPolytopes, "0,1");
 
-        // index -1 is the query point query_ (findChart)
-        nn_.setDistanceFunction([this](const int &a, const int &b) {
-            return distance(a < 0 ? query_ : charts_[a]->x, b < 0 ? query_ : charts_[b]->x);
-        });
         const unsigned int co = n_ - k_;
         query_.resize(n_);
         dw_.resize(n_);
@@ -289,7 +285,7 @@ namespace cablenav::planning
         ob::Planner::clear();
         freeDataStates();
         charts_.clear();
-        nn_.clear();
+        grid_.clear();
         shortcutScreens_.clear();
         shortcutChecks_.clear();
         maxRadius_ = 0;
@@ -323,6 +319,11 @@ namespace cablenav::planning
         for (int j : periodic_)
             distWork_[j] -= 2 * M_PI * std::nearbyint(distWork_[j] / (2 * M_PI));
         return distWork_.norm();
+    }
+
+    void ContinuationPlanner::nearCharts(const Eigen::VectorXd &x, double r, std::vector<int> &out) const
+    {
+        grid_.nearestR(x, r, [&](int id) { return distance(x, charts_[id]->x); }, out);
     }
 
     void ContinuationPlanner::wrap(Eigen::VectorXd &x) const
@@ -460,7 +461,10 @@ namespace cablenav::planning
         maxRadius_ = std::max(maxRadius_, charts_[j]->r);
         clipWithNeighbours(j);
         charts_[j]->firstNbrs = static_cast<std::uint32_t>(charts_[j]->nbrs.size());
-        nn_.add(j);
+        if (grid_.size() == 0)
+            // cells as wide as the widest query (a little more, so that it looks at 3 cells per grid coordinate)
+            grid_.setup(k_, periodic_, (2 * radius_ + epsilon_) * (1 + 1e-9));
+        grid_.add(j, charts_[j]->x, charts_[j]->r);  // the reach: the radius only shrinks afterwards
         if (!lazyPolytopes_)
             buildPolytope(*charts_[j]);
         return j;
@@ -551,11 +555,11 @@ namespace cablenav::planning
 
     void ContinuationPlanner::clipWithNeighbours(int j)
     {
-        if (nn_.size() == 0)
+        if (grid_.size() == 0)
             return;
         Chart &cj = *charts_[j];
-        near_.clear();
-        nn_.nearestR(j, cj.r + maxRadius_, near_);
+        // the charts whose balls may overlap cj's (the grid's reach of each is its radius when it was made)
+        grid_.nearestR(cj.x, cj.r, [&](int id) { return distance(cj.x, charts_[id]->x); }, near_, true);
         for (int k : near_)
         {
             if (k == j)
@@ -987,7 +991,7 @@ namespace cablenav::planning
         wrap(query_);
         const Eigen::VectorXd x = query_;
         std::vector<int> near;
-        nn_.nearestR(-1, 2 * maxRadius_ + epsilon_, near);  // sorted by distance
+        nearCharts(x, 2 * maxRadius_ + epsilon_, near);  // sorted by distance
         for (int i : near)
             if (i >= 0 && inChart(i, x) && motionValid(charts_[i]->x, x))
                 return i;
@@ -1700,8 +1704,7 @@ namespace cablenav::planning
                     continue;
                 ++audit.points;
                 query_ = x;
-                near.clear();
-                nn_.nearestR(-1, 2 * maxRadius_ + epsilon_, near);
+                nearCharts(query_, 2 * maxRadius_ + epsilon_, near);
                 bool covered = false;
                 for (const int j : near)
                 {

@@ -13,9 +13,9 @@
 #include <Eigen/QR>
 #include <ompl/base/Planner.h>
 #include <ompl/base/spaces/constraint/AtlasStateSpace.h>
-#include <ompl/datastructures/NearestNeighborsGNAT.h>
 
 #include "cablenav/manifold/StagedMotionValidator.h"
+#include "cablenav/planning/ChartGrid.h"
 #include "cablenav/planning/DiagonalBlockNullBasis.h"
 #include "cablenav/planning/Polytope.h"
 
@@ -343,6 +343,8 @@ namespace cablenav::planning
         bool tangentBasis(const Eigen::VectorXd &x, Eigen::MatrixXd &basis) const;
         double cost(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
         double distance(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
+        /// the charts whose centres are within distance r of x, nearest first (ties by index), into out
+        void nearCharts(const Eigen::VectorXd &x, double r, std::vector<int> &out) const;
         void differenceInto(const Eigen::VectorXd &a, const Eigen::VectorXd &b, Eigen::VectorXd &d) const;
         void wrap(Eigen::VectorXd &x) const;
         /// x lies in chart c: within its ball in tangent coordinates, and the chart's point there (ψ) is x
@@ -413,7 +415,7 @@ namespace cablenav::planning
         const manifold::StagedMotionValidator *staged_ = nullptr;
 
         std::vector<std::unique_ptr<Chart>> charts_;
-        ompl::NearestNeighborsGNAT<int> nn_;
+        ChartGrid grid_;  ///< the chart centres, for fixed-radius queries (nearCharts)
         unsigned int k_ = 0, n_ = 0;
         double maxRadius_ = 0;
         mutable std::vector<ompl::base::State *> dataStates_;
