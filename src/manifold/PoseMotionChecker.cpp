@@ -241,8 +241,10 @@ namespace cablenav::manifold
         double t = 0;
         while (true)
         {
+            // the last sample needs no rate (no step follows it): nor the rotation's derivatives and E⁻¹ it is made of
+            const bool last = t >= 1.0;
             segment(t, q, dq);
-            model::computeFeasibility(*model_, q, d);
+            model::computeFeasibility(*model_, q, d, last ? model::Derivatives::None : model::Derivatives::Rotation);
             ++r.samples;
             const double tensionMin = d.margins.tail<12>().minCoeff();
             if (r.samples == 1 || d.minMargin < r.minMargin)
@@ -268,7 +270,7 @@ namespace cablenav::manifold
                 if (!scanAll)
                     return r;
             }
-            else if (length > 0)
+            else if (length > 0 && !last)
             {
                 Margins rate;
                 model::computeMarginRate(*model_, d, dq, rate);
@@ -279,7 +281,7 @@ namespace cablenav::manifold
                         dt = std::min(dt, magic::motionSafetyFactor * mu[k] / -rate[k]);
                 dt = std::max(dt, minDt);
             }
-            if (t >= 1.0)
+            if (last)
                 break;
             t = std::min(1.0, t + dt);
         }
