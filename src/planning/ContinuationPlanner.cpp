@@ -383,11 +383,16 @@ namespace cablenav::planning
         if (!diagonalAux_ || n_ - J.rows() != k_)
             return false;
         const Eigen::Index co = J.rows(), m = n_ - co;
+        // D is diagonal by the constraint's declaration (setDiagonalAuxiliaryBlock): a row's largest entry is its
+        // largest in A or d_r
         dinv_.resize(co);
         for (Eigen::Index r = 0; r < co; ++r)
         {
             const double d = J(r, m + r);
-            if (!(std::abs(d) > 1e-12 * J.row(r).cwiseAbs().maxCoeff()) || !std::isfinite(d))
+            double rowMax = std::abs(d);
+            for (Eigen::Index j = 0; j < m; ++j)
+                rowMax = std::max(rowMax, std::abs(J(r, j)));
+            if (!(std::abs(d) > 1e-12 * rowMax) || !std::isfinite(d) || !std::isfinite(rowMax))
                 return false;
             dinv_[r] = 1.0 / d;
         }
