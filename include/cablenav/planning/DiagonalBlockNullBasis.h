@@ -26,7 +26,25 @@ namespace cablenav::planning
         /// entries of its last m columns off the diagonal are not read.
         bool compute(const Eigen::MatrixXd &J, Eigen::MatrixXd &basis)
         {
-            const Eigen::Index m = J.rows(), n = J.cols(), k = n - m;
+            // the band's width as a constant where it is small (the loops over it unrolled; the same operations in
+            // the same order, so the same basis to the last bit)
+            switch (J.cols() - J.rows())
+            {
+                case 2:
+                    return computeBand<2>(J, basis);
+                case 3:
+                    return computeBand<3>(J, basis);
+                default:
+                    return computeBand<0>(J, basis);
+            }
+        }
+
+    private:
+        /// compute() with k = K (K = 0: k = n - m at run time)
+        template <int K>
+        bool computeBand(const Eigen::MatrixXd &J, Eigen::MatrixXd &basis)
+        {
+            const Eigen::Index m = J.rows(), n = J.cols(), k = K > 0 ? K : n - m;
             if (k <= 0)
                 return false;
             M_ = J.transpose();
@@ -65,7 +83,7 @@ namespace cablenav::planning
                     continue;
                 // applied to the later columns: rows i..i+k
                 for (Eigen::Index j = i + 1; j < m; ++j)
-                    reflect(i, k, M_.col(j));
+                    reflect<K>(i, k, M_.col(j));
             }
             if (!(smallest > rankTolerance * largest))
                 return false;
@@ -77,16 +95,16 @@ namespace cablenav::planning
                 if (tau_[i] == 0)
                     continue;
                 for (Eigen::Index c = 0; c < k; ++c)
-                    reflect(i, k, basis.col(c));
+                    reflect<K>(i, k, basis.col(c));
             }
             return true;
         }
 
-    private:
         /// reflection i (I - τ_i v vᵀ, v = (1, V_.col(i)) on rows i..i+k) applied to a column
-        template <class Column>
-        void reflect(Eigen::Index i, Eigen::Index k, Column x) const
+        template <int K, class Column>
+        void reflect(Eigen::Index i, Eigen::Index kRun, Column x) const
         {
+            const Eigen::Index k = K > 0 ? K : kRun;
             const double tau = tau_[i];
             double tmp = x[i];
             for (Eigen::Index t = 1; t <= k; ++t)
