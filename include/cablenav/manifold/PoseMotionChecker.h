@@ -22,15 +22,16 @@ namespace cablenav::manifold
         /// adaptive step: a margin decreasing at rate μ' may use at most this fraction of μ / |μ'|
         constexpr double motionSafetyFactor = 0.5;
         /// most derivative enclosures the bounded-step stage of one motion check may spend (then: invalid). It
-        /// bounds the work near a tangency (~6 ms); 64 left the long shortcuts of 3-D smoothing undecided, which
-        /// need 80-100 (docs/decisions.md, "The bounded-step walk's budget")
-        constexpr std::size_t motionCertifyEvaluations = 128;
+        /// bounds the work near a tangency (~12 ms); 64 left the long shortcuts of 3-D smoothing undecided, which
+        /// need 80-100, and 128 some of them once pieces bisect at 1/64 (docs/decisions.md, "The bounded-step
+        /// walk's budget" and "Exact speed-ups")
+        constexpr std::size_t motionCertifyEvaluations = 256;
         /// most samples of the bounded-step stage of one motion check (then: invalid)
         constexpr std::size_t motionCertifySamples = 4000;
         /// deepest bisection of one motion (pieces of 2⁻ᵈ of the motion)
         constexpr int motionCertifyDepth = 20;
         /// a step shorter than this fraction of its piece asks for a narrower piece (a tighter derivative bound)
-        constexpr double motionCertifyMinStepFraction = 1.0 / 256;
+        constexpr double motionCertifyMinStepFraction = 1.0 / 64;
         /// samples of the rest of a piece taken when the bounded-step stage gives up there (a violation or not)
         constexpr int motionProbeSamples = 64;
         /// relative slack on the double samples of the bounded-step stage (far above their rounding error)
