@@ -516,7 +516,10 @@ namespace cablenav::planning
             for (const std::size_t v : c.P->vertexIds())
                 if (c.P->isUsed(v))
                     usedSets_.push_back(tightIds(v));
-        c.P = std::make_unique<Polytope>(k_, magic::boxFactor * c.r);
+        if (c.P)
+            c.P->reset(magic::boxFactor * c.r);  // the same polytope as a new one, in the old one's storage
+        else
+            c.P = std::make_unique<Polytope>(k_, magic::boxFactor * c.r);
         c.stale = false;
         planeNormals_.resize(k_, static_cast<Eigen::Index>(sorted));
         planeOffsets_.resize(sorted);

@@ -146,14 +146,27 @@ namespace cablenav::planning
         }
     }  // namespace
 
-    Polytope::Polytope(unsigned int k, double halfWidth, double relativeTolerance) : k_(k), stride_(k + 2)
+    Polytope::Polytope(unsigned int k, double halfWidth, double relativeTolerance)
+      : k_(k), relativeTolerance_(relativeTolerance), stride_(k + 2)
     {
         if (k == 0 || k > 20)
             throw std::invalid_argument("Polytope: dimension must be in 1..20");
-        if (!(halfWidth > 0.0) || !std::isfinite(halfWidth))
-            throw std::invalid_argument("Polytope: halfWidth must be positive");
         if (!(relativeTolerance >= 0.0) || !std::isfinite(relativeTolerance))
             throw std::invalid_argument("Polytope: relativeTolerance must be >= 0");
+        makeBox(halfWidth);
+    }
+
+    void Polytope::reset(double halfWidth)
+    {
+        makeBox(halfWidth);
+    }
+
+    void Polytope::makeBox(double halfWidth)
+    {
+        if (!(halfWidth > 0.0) || !std::isfinite(halfWidth))
+            throw std::invalid_argument("Polytope: halfWidth must be positive");
+        const unsigned int k = k_;
+        const double relativeTolerance = relativeTolerance_;
         tol_ = relativeTolerance * halfWidth;
         // two unit normals closer than rankTol_ differ by at most tol_ / 4 over the box (diameter 2 sqrt(k) h), so
         // planes that the rank tests call parallel cannot cut each other's faces by more than eps
@@ -166,8 +179,22 @@ namespace cablenav::planning
             ridgePivot_ = std::max(screenPivot, 2.0 * m * std::pow(4.0, m - 1.0) * rankTol_);
             ridgeDeficient_ = 0.5 * rankTol_ / (m * std::sqrt(m * k));
         }
-        a_ = Eigen::VectorXd::Zero(k);
+        a_.setZero(k);
+        b_ = 0.0;
         std::fill(std::begin(freeBlocks_), std::end(freeBlocks_), noBlock);
+        // everything a clip or a vertex left behind (a reset polytope is a new one that keeps its arrays' storage)
+        offsets_.clear();
+        ids_.clear();
+        slots_.clear();
+        hot_.clear();
+        pool_.clear();
+        alive_.clear();
+        free_.clear();
+        heap_.clear();
+        hint_ = 0;
+        stamp_ = 0;
+        work_ = 0;
+        compact_ = false;
 
         // box faces: halfspace 2i is s_i <= h (id -(2i+1)), 2i+1 is -s_i <= h (id -(2i+2))
         normals_.assign(2 * std::size_t(k) * k, 0.0);

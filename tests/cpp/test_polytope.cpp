@@ -991,3 +991,60 @@ TEST(Polytope, InvalidArguments)
     EXPECT_NEAR(p.halfspaceNormal(6).norm(), 1.0, 1e-15);
     EXPECT_NEAR(p.halfspaceOffset(6), 2.5 / std::sqrt(3.0), 1e-15);
 }
+
+TEST(Polytope, ResetIsANewPolytopeInTheOldStorage)
+{
+    // a chart's polytope built again (a shrunk radius) resets the old one: after the same clips it must be the
+    // polytope a new one would be, to the last bit (ids, coordinates, tight sets, adjacency, used marks, open vertex)
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> u(0.2, 0.9);
+    for (const unsigned int k : {2u, 3u, 6u})
+    {
+        Polytope reused(k, 1.0);
+        for (int i = 0; i < 25; ++i)
+            reused.clip(randomUnit(rng, k), u(rng), i);
+        for (const std::size_t v : reused.vertexIds())
+            if (v % 3 == 0)
+                reused.markUsed(v);
+        if (k == 3)
+            reused.compact();
+        EXPECT_THROW(reused.reset(0.0), std::invalid_argument);
+        EXPECT_THROW(reused.reset(std::nan("")), std::invalid_argument);
+        EXPECT_GT(reused.numHalfspaces(), 2u * k);  // a refused reset leaves the polytope as it was
+        reused.reset(0.7);
+        Polytope fresh(k, 0.7);
+        for (int i = 0; i < 25; ++i)
+        {
+            const Eigen::VectorXd a = randomUnit(rng, k);
+            const double b = 0.7 * u(rng);
+            EXPECT_EQ(reused.clip(a, b, 100 + i), fresh.clip(a, b, 100 + i));
+            if (i == 12)
+                for (const std::size_t v : fresh.vertexIds())
+                    if (v % 2 == 0)
+                    {
+                        fresh.markUsed(v);
+                        reused.markUsed(v);
+                    }
+        }
+        ASSERT_EQ(reused.vertexIds(), fresh.vertexIds()) << "k " << k;
+        EXPECT_EQ(reused.numHalfspaces(), fresh.numHalfspaces());
+        EXPECT_EQ(reused.tolerance(), fresh.tolerance());
+        for (const std::size_t v : fresh.vertexIds())
+        {
+            for (unsigned int j = 0; j < k; ++j)
+                EXPECT_EQ(reused.vertex(v)[j], fresh.vertex(v)[j]) << "k " << k << " vertex " << v;
+            EXPECT_EQ(reused.tightSet(v), fresh.tightSet(v));
+            EXPECT_EQ(reused.neighbours(v), fresh.neighbours(v));
+            EXPECT_EQ(reused.isUsed(v), fresh.isUsed(v));
+            EXPECT_EQ(reused.generation(v), fresh.generation(v));
+        }
+        for (const double r : {0.0, 0.3, 0.6})
+        {
+            std::size_t a = 0, b = 0;
+            EXPECT_EQ(reused.findOpenVertex(r, a), fresh.findOpenVertex(r, b));
+            EXPECT_EQ(a, b);
+        }
+        std::string why;
+        EXPECT_TRUE(reused.checkInvariants(&why)) << why;
+    }
+}

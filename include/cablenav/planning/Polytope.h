@@ -88,6 +88,12 @@ namespace cablenav::planning
         /// halfWidth <= 0. The tolerance is relativeTolerance · halfWidth.
         Polytope(unsigned int k, double halfWidth, double relativeTolerance = 1e-9);
 
+        /// \brief Makes this the polytope Polytope(dimension(), halfWidth, the same relative tolerance) would be, in
+        /// every observable state (ids, coordinates, tight sets, adjacency, open-vertex order), keeping the arrays'
+        /// storage: a chart's polytope built again allocates nothing that it held before. Throws like the
+        /// constructor for a bad halfWidth (the polytope is then left as it was).
+        void reset(double halfWidth);
+
         /// \brief Dimension k of the ambient space (the tangent space of the chart).
         unsigned int dimension() const;
 
@@ -322,7 +328,11 @@ namespace cablenav::planning
         std::size_t startVertex();
         const Slot &live(std::size_t id) const;
 
+        /// the box [-halfWidth, halfWidth]^k with the tolerances of relativeTolerance_ (constructor and reset)
+        void makeBox(double halfWidth);
+
         unsigned int k_;
+        double relativeTolerance_;
         double tol_;
         double rankTol_;  ///< rank threshold on the singular values of sets of unit normals
         double ridgePivot_ = 0, ridgeDeficient_ = 0;  ///< the bounds of ridgeRank's screen (from rankTol_ and k)
