@@ -179,7 +179,6 @@ namespace cablenav::planning
                            &ContinuationPlanner::getLazyPolytopes, "0,1");
 
         const unsigned int co = n_ - k_;
-        query_.resize(n_);
         dw_.resize(n_);
         bw_.resize(n_);
         distWork_.resize(n_);
@@ -321,9 +320,10 @@ namespace cablenav::planning
         return distWork_.norm();
     }
 
-    void ContinuationPlanner::nearCharts(const Eigen::VectorXd &x, double r, std::vector<int> &out) const
+    void ContinuationPlanner::nearCharts(const Eigen::VectorXd &x, double r, std::vector<int> &out,
+                                         bool withReach) const
     {
-        grid_.nearestR(x, r, [&](int id) { return distance(x, charts_[id]->x); }, out);
+        grid_.nearestR(x, r, [&](int id) { return distance(x, charts_[id]->x); }, out, withReach);
     }
 
     void ContinuationPlanner::wrap(Eigen::VectorXd &x) const
@@ -390,9 +390,13 @@ namespace cablenav::planning
         {
             const double d = J(r, m + r);
             double rowMax = std::abs(d);
+            bool finite = std::isfinite(d);
             for (Eigen::Index j = 0; j < m; ++j)
+            {
                 rowMax = std::max(rowMax, std::abs(J(r, j)));
-            if (!(std::abs(d) > 1e-12 * rowMax) || !std::isfinite(d) || !std::isfinite(rowMax))
+                finite = finite && std::isfinite(J(r, j));  // (std::max drops a NaN)
+            }
+            if (!finite || !(std::abs(d) > 1e-12 * rowMax))
                 return false;
             dinv_[r] = 1.0 / d;
         }
@@ -567,7 +571,7 @@ namespace cablenav::planning
             return;
         Chart &cj = *charts_[j];
         // the charts whose balls may overlap cj's (the grid's reach of each is its radius when it was made)
-        grid_.nearestR(cj.x, cj.r, [&](int id) { return distance(cj.x, charts_[id]->x); }, near_, true);
+        nearCharts(cj.x, cj.r, near_, true);
         for (int k : near_)
         {
             if (k == j)
@@ -995,13 +999,12 @@ namespace cablenav::planning
     {
         if (charts_.empty())
             return -1;
-        query_ = xin;
-        wrap(query_);
-        const Eigen::VectorXd x = query_;
+        Eigen::VectorXd x = xin;
+        wrap(x);
         std::vector<int> near;
         nearCharts(x, 2 * maxRadius_ + epsilon_, near);  // sorted by distance
         for (int i : near)
-            if (i >= 0 && inChart(i, x) && motionValid(charts_[i]->x, x))
+            if (inChart(i, x) && motionValid(charts_[i]->x, x))
                 return i;
         return -1;
     }
@@ -1711,12 +1714,11 @@ namespace cablenav::planning
                 if (!stateValid(x))
                     continue;
                 ++audit.points;
-                query_ = x;
-                nearCharts(query_, 2 * maxRadius_ + epsilon_, near);
+                nearCharts(x, 2 * maxRadius_ + epsilon_, near);
                 bool covered = false;
                 for (const int j : near)
                 {
-                    if (j < 0 || j == static_cast<int>(o))
+                    if (j == static_cast<int>(o))
                         continue;
                     // a frontier chart (invalid centre) holds the points of its ball: at the border of M⁺ the atlas
                     // stops there, at its resolution

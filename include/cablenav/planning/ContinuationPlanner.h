@@ -343,8 +343,9 @@ namespace cablenav::planning
         bool tangentBasis(const Eigen::VectorXd &x, Eigen::MatrixXd &basis) const;
         double cost(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
         double distance(const Eigen::VectorXd &a, const Eigen::VectorXd &b) const;
-        /// the charts whose centres are within distance r of x, nearest first (ties by index), into out
-        void nearCharts(const Eigen::VectorXd &x, double r, std::vector<int> &out) const;
+        /// the charts whose centres are within distance r of x (withReach: r + their radius when made), nearest first
+        /// (ties by index), into out
+        void nearCharts(const Eigen::VectorXd &x, double r, std::vector<int> &out, bool withReach = false) const;
         void differenceInto(const Eigen::VectorXd &a, const Eigen::VectorXd &b, Eigen::VectorXd &d) const;
         void wrap(Eigen::VectorXd &x) const;
         /// x lies in chart c: within its ball in tangent coordinates, and the chart's point there (ψ) is x
@@ -422,7 +423,7 @@ namespace cablenav::planning
 
         // workspaces (no heap allocation in the inner loops)
         mutable ompl::base::State *stateA_ = nullptr, *stateB_ = nullptr;
-        mutable Eigen::VectorXd query_, dw_, bw_, distWork_, vp_;  ///< nn query point; difference workspaces
+        mutable Eigen::VectorXd dw_, bw_, distWork_, vp_;  ///< difference workspaces
         std::vector<int> near_;
         // (not ColPivHouseholderQR<MatrixXd> / PartialPivLU<MatrixXd>: libompl.so exports its own Eigen 3.3
         // instances of those, whose layout differs from Eigen 3.4's; these types are not among its symbols)
