@@ -153,15 +153,10 @@ namespace cablenav::planning
             throw std::invalid_argument("Polytope: dimension must be in 1..20");
         if (!(relativeTolerance >= 0.0) || !std::isfinite(relativeTolerance))
             throw std::invalid_argument("Polytope: relativeTolerance must be >= 0");
-        makeBox(halfWidth);
+        reset(halfWidth);
     }
 
     void Polytope::reset(double halfWidth)
-    {
-        makeBox(halfWidth);
-    }
-
-    void Polytope::makeBox(double halfWidth)
     {
         if (!(halfWidth > 0.0) || !std::isfinite(halfWidth))
             throw std::invalid_argument("Polytope: halfWidth must be positive");

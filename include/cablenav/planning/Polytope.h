@@ -328,9 +328,6 @@ namespace cablenav::planning
         std::size_t startVertex();
         const Slot &live(std::size_t id) const;
 
-        /// the box [-halfWidth, halfWidth]^k with the tolerances of relativeTolerance_ (constructor and reset)
-        void makeBox(double halfWidth);
-
         unsigned int k_;
         double relativeTolerance_;
         double tol_;
