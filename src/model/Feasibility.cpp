@@ -64,16 +64,6 @@ namespace cablenav::model
         data.w0 = wrenchToBase(model.load().center, data.c);  // Eq. 20
         if (model.contact())
             data.w0 += model.contact()->center;  // Eq. 22
-        if (rotation == Derivatives::Rotation)
-        {
-            // E⁻¹ in F1, for the derivatives only (the margins below take the quadratic forms in F3)
-            data.Einv = shapeInverseToBase(model.loadShapeInverse(), data.c);
-            if (model.contact())
-                data.Einv = minkowskiBoundInverse(data.Einv, model.contactShapeInverse());
-        }
-        else
-            data.Einv.setConstant(std::numeric_limits<double>::quiet_NaN());
-
         data.margins.segment<6>(0) = data.l - lim.lengthLo;
         data.margins.segment<6>(6) = lim.lengthHi - data.l;
 
@@ -92,6 +82,12 @@ namespace cablenav::model
         data.rcondJ = normJs > 0 && normInv > 0 && std::isfinite(normInv) ? 1.0 / (normJs * normInv) : 0.0;
         data.detJ = data.lu.determinant() * L * L * L;
         data.singular = !(data.rcondJ >= magic::singularRcond) || !data.l.allFinite() || data.l.minCoeff() <= 0;
+        const bool derivatives = rotation == Derivatives::Rotation;
+        if (data.singular || !derivatives)
+        {
+            data.Binv.setConstant(std::numeric_limits<double>::quiet_NaN());
+            data.Ey.setConstant(std::numeric_limits<double>::quiet_NaN());
+        }
         if (data.singular)
         {
             const double inf = std::numeric_limits<double>::infinity();
@@ -113,15 +109,34 @@ namespace cablenav::model
             // y = r T = (r_f + r_m × c, r_m), and with a contact 2 (y E3⁻¹ yᵀ + r Ec⁻¹ rᵀ) (Eq. 23): the same as
             // the margin enclosures, without forming E⁻¹ in F1 and J⁻¹ E⁻¹
             const Mat6 &E3 = model.loadShapeInverse();
+            Mat6 Y, EY;  // columns y_i and E3⁻¹ y_i, for B⁻¹ = Yᵀ E3⁻¹ Y (the derivatives)
             for (int i = 0; i < 6; ++i)
             {
                 const Vec6 r = data.Jinv.row(i).transpose();
                 Vec6 y = r;
                 y.head<3>() += Vec3(r.tail<3>()).cross(data.c);
-                double s2 = y.dot(E3 * y);
+                const Vec6 ey = E3 * y;
+                double s2 = y.dot(ey);
                 if (model.contact())
                     s2 = 2.0 * (s2 + r.dot(model.contactShapeInverse() * r));
                 data.v[i] = std::sqrt(std::max(0.0, s2));
+                if (derivatives)
+                {
+                    Y.col(i) = y;
+                    EY.col(i) = ey;
+                }
+            }
+            if (derivatives)
+            {
+                // B⁻¹_ij = y_i E3⁻¹ y_j (with a contact 2 (y_i E3⁻¹ y_j + r_i Ec⁻¹ r_j), Eq. 23): J⁻¹ E⁻¹ J⁻ᵀ without
+                // forming E⁻¹ in F1
+                data.Binv.noalias() = Y.transpose() * EY;
+                if (model.contact())
+                {
+                    data.Binv.noalias() += data.Jinv * model.contactShapeInverse() * data.Jinv.transpose();
+                    data.Binv *= 2.0;
+                }
+                data.Ey = EY.topRows<3>();
             }
             data.fmin = data.f0 - data.v;
             data.fmax = data.f0 + data.v;
@@ -136,8 +151,8 @@ namespace cablenav::model
     {
         /// derivatives of l, f0 and v along one direction of the pose, given the derivatives of the cable vectors
         /// (Dd) and of the load point (Dc) along it
-        void directional(const HexapodModel &model, const HexapodData &data, const Mat6 &T, const Mat6 &JinvEinv,
-                         const Mat36 &Dd, const Vec3 &Dc, Vec6 &Dl, Vec6 &Df0, Vec6 &Dv)
+        void directional(const HexapodModel &model, const HexapodData &data, const Mat36 &Dd, const Vec3 &Dc, Vec6 &Dl,
+                         Vec6 &Df0, Vec6 &Dv)
         {
             const auto &a = model.base();
             const Vec3 f3 = model.load().center.head<3>();
@@ -154,17 +169,17 @@ namespace cablenav::model
             }
             Vec6 Dw0 = Vec6::Zero();
             Dw0.tail<3>() = Dc.cross(f3);
-            // DT = [0 0; [Dc]x 0]: DT E3⁻¹ Tᵀ has only its lower three rows
-            Mat6 TE = Mat6::Zero();
-            TE.bottomRows<3>().noalias() = skew(Dc) * (model.loadShapeInverse().topRows<3>() * T.transpose());
-            const Mat6 DEinv = einvFactor * (TE + TE.transpose());
-
-            const Mat6 DJinv = -data.Jinv * DJ * data.Jinv;
+            // D(J⁻¹) = −P J⁻¹ with P = J⁻¹ DJ, so Df0 = J⁻¹ (Dw0 − DJ f0)
             Df0.noalias() = data.Jinv * (Dw0 - DJ * data.f0);
-            const Mat6 JD = data.Jinv * DEinv;
+            const Mat6 P = data.Jinv * DJ;
             for (int i = 0; i < 6; ++i)
             {
-                const double DV = 2.0 * DJinv.row(i).dot(JinvEinv.row(i)) + JD.row(i).dot(data.Jinv.row(i));
+                // D(v_i²) = 2 D(r_i) E⁻¹ r_iᵀ + r_i D(E⁻¹) r_iᵀ (r_i row i of J⁻¹, E⁻¹ in F1). The first term is
+                // −2 P_i J⁻¹ E⁻¹ r_iᵀ = −2 P_i · B⁻¹_i. E⁻¹ = T E3⁻¹ Tᵀ (twice that plus Ec⁻¹ with a contact) moves with
+                // T = [I 0; [c]× I] alone: D(E⁻¹) = f (DT E3⁻¹ Tᵀ + its transpose), DT = [0 0; [Dc]× 0], so the
+                // second term is 2 f r_i,m · (Dc × (E3⁻¹ y_i)_f) with y_i = Tᵀ r_iᵀ (data.Ey)
+                const double DV = -2.0 * P.row(i).dot(data.Binv.row(i)) +
+                                  2.0 * einvFactor * data.Jinv.row(i).tail<3>().dot(Dc.cross(Vec3(data.Ey.col(i))));
                 Dv[i] = data.v[i] > 0 ? DV / (2.0 * data.v[i]) : 0.0;
             }
         }
@@ -182,9 +197,6 @@ namespace cablenav::model
     {
         const auto &b = model.platform();
         const Vec3 &g = model.loadPoint();
-        Mat6 T = Mat6::Identity();
-        T.block<3, 3>(3, 0) = skew(data.c);
-        const Mat6 JinvEinv = data.Jinv * data.Einv;
         Mat36 Dd;
         Vec3 Dc;
         Vec6 Dl, Df0, Dv;
@@ -203,7 +215,7 @@ namespace cablenav::model
                     Dd.col(i) = DR * b[i];
                 Dc = DR * g;
             }
-            directional(model, data, T, JinvEinv, Dd, Dc, Dl, Df0, Dv);
+            directional(model, data, Dd, Dc, Dl, Df0, Dv);
             data.Dq_l.col(k) = Dl;
             data.Dq_f0.col(k) = Df0;
             data.Dq_v.col(k) = Dv;
@@ -217,9 +229,6 @@ namespace cablenav::model
     void computeMarginRate(const HexapodModel &model, const HexapodData &data, const Pose &dq, Margins &rate)
     {
         const auto &b = model.platform();
-        Mat6 T = Mat6::Identity();
-        T.block<3, 3>(3, 0) = skew(data.c);
-        const Mat6 JinvEinv = data.Jinv * data.Einv;
         const Mat3 DR = dq[3] * data.D_R[0] + dq[4] * data.D_R[1] + dq[5] * data.D_R[2];
         const Vec3 dp = dq.head<3>();
         Mat36 Dd;
@@ -227,7 +236,7 @@ namespace cablenav::model
             Dd.col(i) = dp + DR * b[i];
         const Vec3 Dc = dp + DR * model.loadPoint();
         Vec6 Dl, Df0, Dv;
-        directional(model, data, T, JinvEinv, Dd, Dc, Dl, Df0, Dv);
+        directional(model, data, Dd, Dc, Dl, Df0, Dv);
         marginsFrom(Dl, Df0, Dv, rate);
     }
 

@@ -207,7 +207,8 @@ TEST(Feasibility, WithoutTheDerivativesEveryOtherFieldIsTheSameToTheLastBit)
                 q.tail<3>() << angle(rng), t % 4 == 1 ? 0.0 : angle(rng), angle(rng);  // θ = 0 and wide angles
             computeFeasibility(*m, q, full, Derivatives::Rotation);
             lean.D_R.fill(Mat3::Zero());
-            lean.Einv.setZero();
+            lean.Binv.setZero();
+            lean.Ey.setZero();
             computeFeasibility(*m, q, lean, Derivatives::None);
             auto same = [](const auto &a, const auto &b) { return std::memcmp(a.data(), b.data(), sizeof(a)) == 0; };
             EXPECT_TRUE(same(full.R, lean.R)) << t;
@@ -221,7 +222,8 @@ TEST(Feasibility, WithoutTheDerivativesEveryOtherFieldIsTheSameToTheLastBit)
             EXPECT_TRUE(same(full.f0, lean.f0)) << t;
             for (const Mat3 &D : lean.D_R)
                 EXPECT_TRUE(D.array().isNaN().all());
-            EXPECT_TRUE(lean.Einv.array().isNaN().all());
+            EXPECT_TRUE(lean.Binv.array().isNaN().all());
+            EXPECT_TRUE(lean.Ey.array().isNaN().all());
         }
 }
 

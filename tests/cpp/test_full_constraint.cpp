@@ -488,7 +488,7 @@ TEST(FullConstraint, FullRankAndConditioningOnSampledStates)
             EXPECT_GE(1.0 / cond, 1e-8) << c.name;
             conds.push_back(cond);
             computeFeasibility(c.full->model(), c.full->pose(x), d);
-            const Mat6 Binv = d.Jinv * d.Einv * d.Jinv.transpose();
+            const Mat6 &Binv = d.Binv;
             Eigen::SelfAdjointEigenSolver<Mat6> es(0.5 * (Binv + Binv.transpose()));
             const double condB = es.eigenvalues()[5] / es.eigenvalues()[0];
             ratios.push_back(cond / condB);

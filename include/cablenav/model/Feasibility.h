@@ -32,7 +32,12 @@ namespace cablenav::model
         Eigen::PartialPivLU<Mat6> lu;  ///< of J with its moment rows divided by the characteristic length
         Vec3 c;                    ///< load point in F1, p + R g
         Vec6 w0;                   ///< wrench ellipsoid centre in F1 (Eq. 20; plus contact, Eq. 22)
-        Mat6 Einv;                 ///< inverse shape in F1 (Eq. 21; Minkowski bound, Eq. 23); NaN with Derivatives::None
+        /// B⁻¹ = J⁻¹ E⁻¹ J⁻ᵀ, the inverse shape of the tension ellipsoid (E⁻¹ in F1: Eq. 21; Minkowski bound, Eq. 23);
+        /// its diagonal is v². NaN with Derivatives::None
+        Mat6 Binv;
+        /// column i: the force rows of E3⁻¹ y_i (y_i = T_cᵀ r_i, r_i row i of J⁻¹, E3 the load shape in F3), what the
+        /// derivative of v_i along a move of the load point needs. NaN with Derivatives::None
+        Mat36 Ey;
         Mat6 Jinv;                 ///< J⁻¹
         Vec6 f0;                   ///< J⁻¹ w0
         Vec6 v;                    ///< v_ii = sqrt((J⁻¹ E⁻¹ J⁻ᵀ)_ii)
@@ -56,8 +61,8 @@ namespace cablenav::model
     }
 
     /// \brief Whether computeKinematics / computeFeasibility also compute what computeFeasibilityDerivatives and
-    /// computeMarginRate need afterwards: the rotation's derivatives D_R and E⁻¹ in F1. Without them D_R and Einv
-    /// are NaN; every other field is the same to the last bit.
+    /// computeMarginRate need afterwards: the rotation's derivatives D_R, B⁻¹ and Ey. Without them these are NaN;
+    /// every other field is the same to the last bit.
     enum class Derivatives
     {
         Rotation,
