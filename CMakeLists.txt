@@ -95,6 +95,7 @@ add_library(cablenav_problem
   src/problem/TaskSpace.cpp
   src/problem/Query.cpp
   src/problem/PlanningContext.cpp
+  src/problem/RememberingCost.cpp
   src/problem/PathVerifier.cpp
   src/problem/Planning.cpp
   src/problem/Benchmark.cpp

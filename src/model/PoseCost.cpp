@@ -40,11 +40,18 @@ namespace cablenav::model
 
     double PoseCost::operator()(const Pose &a, const Pose &b) const
     {
+        if (type_ == CostType::SO3)
+            return rotationDistance(rotation(orientation_, a[3], a[4], a[5]), rotation(orientation_, b[3], b[4], b[5]));
+        static const Mat3 unused = Mat3::Zero();
+        return (*this)(a, unused, b, unused);
+    }
+
+    double PoseCost::operator()(const Pose &a, const Mat3 &Ra, const Pose &b, const Mat3 &Rb) const
+    {
         switch (type_)
         {
             case CostType::SO3:
-                return rotationDistance(rotation(orientation_, a[3], a[4], a[5]),
-                                        rotation(orientation_, b[3], b[4], b[5]));
+                return rotationDistance(Ra, Rb);
             case CostType::Euclidean:
             {
                 Pose d = poseDifference(a, b);

@@ -1,6 +1,8 @@
 #include "cablenav/problem/PlanningContext.h"
 #include "cablenav/problem/ParameterCheck.h"
+#include "cablenav/problem/RememberingCost.h"
 
+#include <memory>
 #include <sstream>
 #include <ompl/base/ConstrainedSpaceInformation.h>
 #include <ompl/base/DiscreteMotionValidator.h>
@@ -260,10 +262,10 @@ namespace cablenav::problem
         // g and h in the problem's metric: the task space's cost, on the poses of the motion coordinates
         const manifold::MotionMap motion = task_.motion();
         const model::PoseCost cost = task_.cost();
-        const unsigned int m = motion.dimension();
-        p->setCostFunction([motion, cost, m](const Eigen::VectorXd &a, const Eigen::VectorXd &b) {
-            return cost(motion.pose(a.head(m)), motion.pose(b.head(m)));
-        });
+        // the poses and rotations of the points it asks about often kept (the same values to the last bit)
+        auto remembering = std::make_shared<RememberingCost>(motion, cost);
+        p->setCostFunction(
+            [remembering](const Eigen::VectorXd &a, const Eigen::VectorXd &b) { return (*remembering)(a, b); });
         // what an Infeasible answer depends on (guarantees.md): clearances, bounds, motion resolution
         planning::ContinuationPlanner::ProofTerms t;
         t.tensionClearance = task_.clearance().tension;

@@ -1,5 +1,10 @@
 // Planning setups for OMPL's planners on the navigation manifold (atlas, projected, tangent bundle) and on the
-// pose space (pointwise baselines); query validation; the verifier on the no-path query.
+// pose space (pointwise baselines); query validation; the verifier on the no-path query; the continuation planner's
+// cost on ambient points.
+#include <cstring>
+#include <random>
+#include <utility>
+
 #include <gtest/gtest.h>
 #include <ompl/base/spaces/constraint/AtlasStateSpace.h>
 #include <ompl/util/Console.h>
@@ -8,6 +13,7 @@
 #include "cablenav/Errors.h"
 #include "cablenav/manifold/PoseMotionChecker.h"
 #include "cablenav/problem/Planning.h"
+#include "cablenav/problem/RememberingCost.h"
 
 using namespace cablenav;
 using namespace cablenav::problem;
@@ -232,4 +238,68 @@ TEST(QueryValidation, BadInputIsAnInputErrorNamingTheProblem)
     auto sphere = test::loadPaperProblem("robot2_q2_q3");
     sphere.start[0] += 5;  // off the sphere
     EXPECT_NE(errorOf(sphere, "atlas-gbf").find("not on the sphere"), std::string::npos);
+}
+
+TEST(RememberingCost, GivesTheTaskCostToTheLastBitAndFindsPointsAgain)
+{
+    using cablenav::model::CostType;
+    using cablenav::model::Orientation;
+    const cablenav::model::SphereTask sphere{cablenav::Vec3(10, -20, 300), 350, true};
+    struct Case
+    {
+        cablenav::manifold::MotionMap motion;
+        cablenav::model::PoseCost cost;
+    };
+    std::vector<Case> cases;
+    for (Orientation o : {Orientation::TiltTorsion, Orientation::ZYZ})
+    {
+        cases.push_back({cablenav::manifold::MotionMap::sphere(sphere, o), {CostType::SO3, o, 1.0}});
+        cases.push_back({cablenav::manifold::MotionMap::free(100.0), {CostType::SO3, o, 100.0}});
+    }
+    cases.push_back({cablenav::manifold::MotionMap::free(100.0), {CostType::Euclidean, Orientation::TiltTorsion, 100.0}});
+    cases.push_back({cablenav::manifold::MotionMap::sphere(sphere), {CostType::GreatCircle, Orientation::TiltTorsion, 1.0,
+                                                                     sphere}});
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-3.5, 3.5);
+    for (std::size_t c = 0; c < cases.size(); ++c)
+    {
+        const auto &motion = cases[c].motion;
+        const auto &cost = cases[c].cost;
+        const unsigned int m = motion.dimension();
+        auto point = [&] {
+            Eigen::VectorXd x(m + 24);  // ambient points: the motion coordinates, then what the cost does not read
+            for (Eigen::Index j = 0; j < x.size(); ++j)
+                x[j] = u(rng);
+            return x;
+        };
+        cablenav::problem::RememberingCost remembering(motion, cost);
+        auto direct = [&](const Eigen::VectorXd &a, const Eigen::VectorXd &b) {
+            return cost(motion.pose(a.head(m)), motion.pose(b.head(m)));
+        };
+        // the vertex keys' pattern: a centre and a goal, and many points p with cost(centre, p), cost(p, goal)
+        const Eigen::VectorXd centre = point(), goal = point();
+        std::vector<Eigen::VectorXd> seen{centre, goal};
+        for (int k = 0; k < 50; ++k)
+        {
+            Eigen::VectorXd q = point();
+            if (k % 10 == 9)
+                q.head(m - 1) = centre.head(m - 1);  // agrees with the centre but in its last motion coordinate
+            const Eigen::VectorXd &p = q;
+            for (const auto &[a, b] : {std::pair{&centre, &p}, std::pair{&p, &goal}})
+            {
+                const double want = direct(*a, *b), got = remembering(*a, *b);
+                EXPECT_EQ(std::memcmp(&want, &got, sizeof(double)), 0) << c << " " << k << ": " << want << " " << got;
+            }
+            seen.push_back(p);
+        }
+        EXPECT_EQ(remembering.computed(), 52u) << c;  // the centre and the goal once, each p once
+        // points seen long ago, in any order: still the same values
+        std::uniform_int_distribution<std::size_t> pick(0, seen.size() - 1);
+        for (int k = 0; k < 200; ++k)
+        {
+            const auto &a = seen[pick(rng)], &b = seen[pick(rng)];
+            const double want = direct(a, b), got = remembering(a, b);
+            EXPECT_EQ(std::memcmp(&want, &got, sizeof(double)), 0) << c << " revisit " << k;
+        }
+    }
 }

@@ -38,6 +38,18 @@ namespace cablenav::model
         }
         /// \brief Cost of the straight step a → b (so3: rad, euclidean: ambient units, great-circle: length).
         double operator()(const Pose &a, const Pose &b) const;
+        /// \brief The same value as operator()(a, b) to the last bit, with the ends' rotations given (Ra, Rb:
+        /// rotation(orientation(), angles of the pose)), for a caller that keeps the rotations of poses it asks about
+        /// often. Only the so3 cost reads them (readsRotation()).
+        double operator()(const Pose &a, const Mat3 &Ra, const Pose &b, const Mat3 &Rb) const;
+        bool readsRotation() const
+        {
+            return type_ == CostType::SO3;
+        }
+        Orientation orientation() const
+        {
+            return orientation_;
+        }
         /// \brief Sum of the step costs along a pose path.
         double pathLength(const std::vector<Pose> &poses) const;
 
