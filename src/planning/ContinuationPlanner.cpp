@@ -523,7 +523,12 @@ namespace cablenav::planning
         if (c.P)
             c.P->reset(magic::boxFactor * c.r);  // the same polytope as a new one, in the old one's storage
         else
+        {
             c.P = std::make_unique<Polytope>(k_, magic::boxFactor * c.r);
+            // Partial Expansion A* picks its vertices by their keys (bestVertex) and asks the heap of open vertices
+            // nothing but whether one exists: it is not kept (expandOne turns it on if another strategy asks)
+            c.P->setOpenVertexHeap(!(strategy_ == Strategy::AStar && partialExpansion_));
+        }
         c.stale = false;
         planeNormals_.resize(k_, static_cast<Eigen::Index>(sorted));
         planeOffsets_.resize(sorted);
@@ -851,7 +856,7 @@ namespace cablenav::planning
         std::size_t v;
         if (vertex)
             v = *vertex;
-        else if (!c.P->findOpenVertex(c.r, v))
+        else if (c.P->setOpenVertexHeap(true); !c.P->findOpenVertex(c.r, v))
             return c.P->compact(), false;  // closed: the polytope gives its storage slack back
         if (v == goalStepVertex)
         {

@@ -376,6 +376,22 @@ namespace cablenav::planning
 
     bool Polytope::findOpenVertex(double r, std::size_t &id) const
     {
+        if (!heapOn_)
+        {
+            bool found = false;
+            double best = 0;
+            for (const std::uint32_t u : alive_)
+            {
+                const Slot &v = slots_[u];
+                if (!v.used && v.norm > r + tol_ && (!found || v.norm > best))
+                {
+                    best = v.norm;
+                    id = u;
+                    found = true;
+                }
+            }
+            return found;
+        }
         while (!heap_.empty())
         {
             const HeapEntry top = heap_.front();
@@ -396,8 +412,27 @@ namespace cablenav::planning
         return false;
     }
 
+    void Polytope::setOpenVertexHeap(bool on)
+    {
+        if (on == heapOn_)
+            return;
+        heapOn_ = on;
+        heap_.clear();
+        if (!on)
+        {
+            std::vector<HeapEntry>().swap(heap_);
+            return;
+        }
+        for (const std::uint32_t u : alive_)
+            if (!slots_[u].used)
+                heap_.push_back({slots_[u].norm, u, slots_[u].generation});
+        std::make_heap(heap_.begin(), heap_.end());
+    }
+
     void Polytope::pushHeap(std::size_t v)
     {
+        if (!heapOn_)
+            return;
         if (heap_.size() > 2 * alive_.size() + 64)
         {
             // drop stale entries (cut or used vertices) so the heap stays O(live vertices)

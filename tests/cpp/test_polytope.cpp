@@ -1048,3 +1048,68 @@ TEST(Polytope, ResetIsANewPolytopeInTheOldStorage)
         EXPECT_TRUE(reused.checkInvariants(&why)) << why;
     }
 }
+
+TEST(Polytope, WithoutTheHeapFindOpenVertexGivesTheSameAnswer)
+{
+    // Partial Expansion A* keeps no heap of open vertices: findOpenVertex then scans, and must say the same as with
+    // the heap whether an open vertex exists, and give one of the largest norm, after clips, used marks and a reset;
+    // turned on again, the heap is made from the live vertices
+    std::mt19937 rng(41);
+    std::uniform_real_distribution<double> u(0.3, 1.0);
+    for (const unsigned int k : {2u, 3u, 6u})
+    {
+        SCOPED_TRACE(k);
+        Polytope with(k, 1.1), without(k, 1.1);
+        without.setOpenVertexHeap(false);
+        EXPECT_FALSE(without.openVertexHeap());
+        auto same = [&](const char *when) {
+            for (const double r : {0.0, 0.5, 0.8, 1.0, 1.5})
+            {
+                std::size_t a = 0, b = 0;
+                const bool fa = with.findOpenVertex(r, a), fb = without.findOpenVertex(r, b);
+                ASSERT_EQ(fa, fb) << when << " r " << r;
+                if (fa)
+                {
+                    EXPECT_FALSE(without.isUsed(b)) << when;
+                    EXPECT_EQ(with.vertex(a).norm(), without.vertex(b).norm()) << when << " r " << r;
+                }
+            }
+        };
+        for (int i = 0; i < 40; ++i)
+        {
+            const Eigen::VectorXd a = randomUnit(rng, k);
+            const double b = u(rng);
+            EXPECT_EQ(with.clip(a, b, i), without.clip(a, b, i));
+            same("after a clip");
+            if (i % 5 == 4)
+            {
+                // mark the open vertex of largest norm used in both (the same vertex: same ids, same clips)
+                std::size_t v = 0;
+                if (with.findOpenVertex(0.8, v))
+                {
+                    with.markUsed(v);
+                    without.markUsed(v);
+                }
+                same("after a used mark");
+            }
+        }
+        EXPECT_LT(without.memoryBytes(), with.memoryBytes());
+        with.reset(0.9);
+        without.reset(0.9);
+        EXPECT_FALSE(without.openVertexHeap());  // reset keeps the setting
+        same("after a reset");
+        for (int i = 0; i < 10; ++i)
+        {
+            const Eigen::VectorXd a = randomUnit(rng, k);
+            const double b = 0.9 * u(rng);
+            with.clip(a, b, i);
+            without.clip(a, b, i);
+        }
+        without.setOpenVertexHeap(true);
+        same("with the heap made again");
+        const Eigen::VectorXd a = randomUnit(rng, k);
+        with.clip(a, 0.5, 99);
+        without.clip(a, 0.5, 99);
+        same("after a clip with the heap made again");
+    }
+}

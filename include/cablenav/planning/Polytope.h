@@ -167,8 +167,21 @@ namespace cablenav::planning
         /// \brief Henderson bookkeeping: finds a live vertex with norm > r + tolerance() that is not
         /// marked used; returns true and its id (the one with the largest norm), false if none.
         /// Amortised O(log n): a lazily updated max-heap on the vertex norms (mutable, so this const
-        /// method is not safe to call concurrently on one polytope).
+        /// method is not safe to call concurrently on one polytope). Without the heap
+        /// (setOpenVertexHeap(false)) a scan of the live vertices, O(n): the same answer whether one exists,
+        /// and an open vertex of the largest norm, but of several with that norm perhaps another one.
         bool findOpenVertex(double r, std::size_t &id) const;
+
+        /// \brief Whether findOpenVertex() keeps its heap (default true; reset() keeps the setting). A caller that
+        /// only asks whether an open vertex exists, or picks its vertices with bestOpenVertex(), turns it off: no
+        /// heap entry per new vertex (16 bytes, and its push). Turned on again, the heap is made from the live
+        /// vertices, so which of several open vertices of equal norm comes first may differ from a polytope that
+        /// kept it all along.
+        void setOpenVertexHeap(bool on);
+        bool openVertexHeap() const
+        {
+            return heapOn_;
+        }
 
         /// \brief The open vertex (live, norm > r + tolerance(), not marked used) with the smallest score(id);
         /// returns false if none. O(live vertices), no allocation; ties go to the earlier vertex of vertexIds().
@@ -367,5 +380,6 @@ namespace cablenav::planning
         double b_ = 0.0;     ///< offset of the clip in progress
 
         mutable std::vector<HeapEntry> heap_;
+        bool heapOn_ = true;
     };
 }  // namespace cablenav::planning
