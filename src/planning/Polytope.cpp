@@ -460,6 +460,8 @@ namespace cablenav::planning
         if (size >= noBlock)
             throw std::length_error("Polytope: storage exhausted");
         off = static_cast<std::uint32_t>(pool_.size());
+        if (size > pool_.capacity())
+            pool_.reserve(size + size / 4 + 64);  // grown by a quarter (see allocateVertex)
         pool_.resize(size);
         return off;
     }
@@ -512,6 +514,14 @@ namespace cablenav::planning
             v = slots_.size();
             if (v >= noBlock)
                 throw std::length_error("Polytope: too many vertices");
+            if (v == slots_.capacity())
+            {
+                // grown by a quarter, not doubled: a 6-D polytope holds thousands of slots, and the atlas hundreds of
+                // polytopes
+                const std::size_t cap = v + v / 4 + 16;
+                slots_.reserve(cap);
+                hot_.reserve(cap * stride_);
+            }
             slots_.emplace_back();
             hot_.resize(hot_.size() + stride_);
         }
