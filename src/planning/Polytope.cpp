@@ -677,20 +677,27 @@ namespace cablenav::planning
             for (unsigned int i = 0; i < k; ++i)
                 std::copy(normals + std::size_t(halfspaces[i]) * k, normals + std::size_t(halfspaces[i]) * k + k,
                           m + i * k);
+            // step c reads only columns c.. of rows c..: the columns before c are neither swapped nor eliminated (the
+            // entries read are those of the full elimination, to the last bit)
             for (unsigned int c = 0; c < k; ++c)
             {
                 unsigned int piv = c;
+                double best = std::abs(m[c * k + c]);
                 for (unsigned int r = c + 1; r < k; ++r)
-                    if (std::abs(m[r * k + c]) > std::abs(m[piv * k + c]))
+                    if (const double a = std::abs(m[r * k + c]); a > best)
+                    {
+                        best = a;
                         piv = r;
-                if (std::abs(m[piv * k + c]) < screenPivot)
+                    }
+                if (best < screenPivot)
                     return false;
                 if (piv != c)
-                    std::swap_ranges(m + c * k, m + c * k + k, m + piv * k);
+                    std::swap_ranges(m + c * k + c, m + c * k + k, m + piv * k + c);
+                const double p = m[c * k + c];
                 for (unsigned int r = c + 1; r < k; ++r)
                 {
-                    const double f = m[r * k + c] / m[c * k + c];
-                    for (unsigned int j = c; j < k; ++j)
+                    const double f = m[r * k + c] / p;
+                    for (unsigned int j = c + 1; j < k; ++j)
                         m[r * k + j] -= f * m[c * k + j];
                 }
             }
