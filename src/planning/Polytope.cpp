@@ -673,18 +673,23 @@ namespace cablenav::planning
         {
             if constexpr (K > 0)
                 k = K;
-            double m[20 * 20];
+            // the matrix by columns, m[j * k + i] = entry (i, j): step c's update runs down contiguous columns. Step c
+            // reads only columns c.. of rows c..: the columns before c are neither swapped nor eliminated (the
+            // entries read are those of the full row-by-row elimination, to the last bit)
+            double m[20 * 20], f[20];
             for (unsigned int i = 0; i < k; ++i)
-                std::copy(normals + std::size_t(halfspaces[i]) * k, normals + std::size_t(halfspaces[i]) * k + k,
-                          m + i * k);
-            // step c reads only columns c.. of rows c..: the columns before c are neither swapped nor eliminated (the
-            // entries read are those of the full elimination, to the last bit)
+            {
+                const double *n = normals + std::size_t(halfspaces[i]) * k;
+                for (unsigned int j = 0; j < k; ++j)
+                    m[j * k + i] = n[j];
+            }
             for (unsigned int c = 0; c < k; ++c)
             {
+                const double *col = m + c * k;
                 unsigned int piv = c;
-                double best = std::abs(m[c * k + c]);
+                double best = std::abs(col[c]);
                 for (unsigned int r = c + 1; r < k; ++r)
-                    if (const double a = std::abs(m[r * k + c]); a > best)
+                    if (const double a = std::abs(col[r]); a > best)
                     {
                         best = a;
                         piv = r;
@@ -692,13 +697,17 @@ namespace cablenav::planning
                 if (best < screenPivot)
                     return false;
                 if (piv != c)
-                    std::swap_ranges(m + c * k + c, m + c * k + k, m + piv * k + c);
-                const double p = m[c * k + c];
+                    for (unsigned int j = c; j < k; ++j)
+                        std::swap(m[j * k + c], m[j * k + piv]);
+                const double p = col[c];
                 for (unsigned int r = c + 1; r < k; ++r)
+                    f[r] = col[r] / p;
+                for (unsigned int j = c + 1; j < k; ++j)
                 {
-                    const double f = m[r * k + c] / p;
-                    for (unsigned int j = c + 1; j < k; ++j)
-                        m[r * k + j] -= f * m[c * k + j];
+                    double *mj = m + j * k;
+                    const double top = mj[c];
+                    for (unsigned int r = c + 1; r < k; ++r)
+                        mj[r] -= f[r] * top;
                 }
             }
             return true;
