@@ -72,8 +72,8 @@ namespace cablenav::planning
     /// are blocks of k·2^c 32-bit entries (c = 0 for a simple vertex) in one pooled array (a full block
     /// moves to the next size; freed blocks are kept on per-size free lists); the halfspace normals are
     /// k doubles each in one array. The workspaces of clip() are shared by the polytopes of a thread.
-    /// clip() allocates only when one of the polytope's arrays must grow (amortised, by doubling);
-    /// compact() gives the slack back (e.g. when a chart is closed).
+    /// clip() allocates only when one of the polytope's arrays must grow (amortised: the slots, their records and
+    /// the pool by a quarter, the others by doubling); compact() gives the slack back (e.g. when a chart is closed).
     ///
     /// Ids. Vertex ids are slot indices: an id is stable until the vertex is cut; after that the slot
     /// may be reused by a vertex created by a later clip (check isVertex() before using a stored id
