@@ -41,15 +41,15 @@ namespace cablenav::manifold
                 const double ratio = previousWidth > 0 ? (previousWidth / width) * (previousWidth / width) : 0;
                 for (unsigned int i = 0; i < m; ++i)
                 {
-                    const double d = (fp[i] - fm[i]) / width;
-                    const double quotients[2] = {d, (ratio * d - previous[i]) / (ratio - 1.0)};
-                    for (int t = 0; t < (ratio > 0 ? 2 : 1); ++t)
-                    {
-                        const double q = quotients[t];
+                    auto compare = [&](double q) {
                         const double e = std::abs(analytic(i, j) - q) / (1.0 + std::abs(q));
                         if (e < best(i, j))
                             best(i, j) = e, numeric(i, j) = q;
-                    }
+                    };
+                    const double d = (fp[i] - fm[i]) / width;
+                    compare(d);
+                    if (ratio > 0)  // previous[i] holds the previous step's quotient
+                        compare((ratio * d - previous[i]) / (ratio - 1.0));
                     previous[i] = d;
                 }
                 previousWidth = width;
