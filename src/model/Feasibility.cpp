@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cablenav/model/SmallLu.h"
 #include "cablenav/model/WrenchEllipsoid.h"
 
 namespace cablenav::model
@@ -30,30 +31,6 @@ namespace cablenav::model
         }
     }
 
-    namespace
-    {
-        /// A⁻¹ from the LU of A (P A = L U) by substitution, in fixed sizes: Eigen's inverse() of a 6 × 6 LU runs
-        /// its blocked triangular-matrix kernels, which cost more than the factorization
-        Mat6 inverseFromLu(const Eigen::PartialPivLU<Mat6> &lu)
-        {
-            const Mat6 &f = lu.matrixLU();
-            Mat6 x = lu.permutationP() * Mat6::Identity();
-            for (int j = 0; j < 6; ++j)
-            {
-                for (int i = 1; i < 6; ++i)  // L (unit diagonal)
-                    for (int k = 0; k < i; ++k)
-                        x(i, j) -= f(i, k) * x(k, j);
-                for (int i = 5; i >= 0; --i)  // U
-                {
-                    for (int k = i + 1; k < 6; ++k)
-                        x(i, j) -= f(i, k) * x(k, j);
-                    x(i, j) /= f(i, i);
-                }
-            }
-            return x;
-        }
-    }  // namespace
-
     void computeFeasibility(const HexapodModel &model, const Pose &q, HexapodData &data, Derivatives rotation)
     {
         computeKinematics(model, q, data, rotation);
@@ -72,15 +49,16 @@ namespace cablenav::model
         const double L = model.characteristicLength();
         Mat6 Js = data.J;
         Js.bottomRows<3>() /= L;
-        data.lu.compute(Js);
+        Lu6 lu;
+        lu.compute(Js);
         // the reciprocal condition number in the 1-norm, 1 / (|Js|_1 |Js⁻¹|_1), from the inverse every feasible
         // pose needs anyway: exact, and cheaper than LU's rcond() estimate (a lower bound of |Js⁻¹|_1 by repeated
         // solves, 6 % of a search's samples)
-        const Mat6 JsInv = inverseFromLu(data.lu);
+        const Mat6 JsInv = lu.inverse();
         const double normJs = Js.cwiseAbs().colwise().sum().maxCoeff();
         const double normInv = JsInv.cwiseAbs().colwise().sum().maxCoeff();
         data.rcondJ = normJs > 0 && normInv > 0 && std::isfinite(normInv) ? 1.0 / (normJs * normInv) : 0.0;
-        data.detJ = data.lu.determinant() * L * L * L;
+        data.detJ = lu.determinant() * L * L * L;
         data.singular = !(data.rcondJ >= magic::singularRcond) || !data.l.allFinite() || data.l.minCoeff() <= 0;
         const bool derivatives = rotation == Derivatives::Rotation;
         if (data.singular || !derivatives)
@@ -109,13 +87,14 @@ namespace cablenav::model
             // y = r T = (r_f + r_m × c, r_m), and with a contact 2 (y E3⁻¹ yᵀ + r Ec⁻¹ rᵀ) (Eq. 23): the same as
             // the margin enclosures, without forming E⁻¹ in F1 and J⁻¹ E⁻¹
             const Mat6 &E3 = model.loadShapeInverse();
+            const bool diagonal = model.loadShapeInverseDiagonal();  // the paper's E = e I₆: 6 products, not 36
             Mat6 Y, EY;  // columns y_i and E3⁻¹ y_i, for B⁻¹ = Yᵀ E3⁻¹ Y (the derivatives)
             for (int i = 0; i < 6; ++i)
             {
                 const Vec6 r = data.Jinv.row(i).transpose();
                 Vec6 y = r;
                 y.head<3>() += Vec3(r.tail<3>()).cross(data.c);
-                const Vec6 ey = E3 * y;
+                const Vec6 ey = diagonal ? Vec6(E3.diagonal().cwiseProduct(y)) : Vec6(E3 * y);
                 double s2 = y.dot(ey);
                 if (model.contact())
                     s2 = 2.0 * (s2 + r.dot(model.contactShapeInverse() * r));

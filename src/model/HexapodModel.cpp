@@ -54,6 +54,7 @@ namespace cablenav::model
             throw InputError("load: expected finite numbers");
         loadShapeInv_ = load.shape.inverse();
         loadShapeInv_ = 0.5 * (loadShapeInv_ + loadShapeInv_.transpose()).eval();
+        loadShapeInvDiagonal_ = (loadShapeInv_ - Mat6(loadShapeInv_.diagonal().asDiagonal())).cwiseAbs().maxCoeff() == 0;
         contactShapeInv_.setZero();
         if (contact)
         {

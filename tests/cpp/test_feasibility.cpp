@@ -11,6 +11,7 @@
 
 #include "TestUtil.h"
 #include "cablenav/model/Feasibility.h"
+#include "cablenav/model/SmallLu.h"
 #include "cablenav/model/WrenchEllipsoid.h"
 
 using namespace cablenav;
@@ -252,6 +253,104 @@ TEST(Feasibility, SingularJacobianIsInfeasibleNotNaN)
     EXPECT_FALSE(d.margins.hasNaN());
     EXPECT_FALSE(d.f0.hasNaN());
     EXPECT_LT(d.minMargin, 0);
+}
+
+TEST(Feasibility, ADiagonalLoadShapeGivesTheNumbersOfTheFullProduct)
+{
+    // with a diagonal E the closed form multiplies by its diagonal only: v must be the full product's to the last bit
+    const HexapodModel general = generalHexapod(nullptr);
+    EXPECT_FALSE(general.loadShapeInverseDiagonal());
+    WrenchEllipsoid load = general.load();
+    load.shape = (Vec6() << 1e4, 2e4, 5e3, 3e2, 1e3, 7e2).finished().asDiagonal();
+    const HexapodModel m(general.base(), general.platform(), general.limits(), general.orientation(), load,
+                         general.loadPoint(), std::nullopt);
+    ASSERT_TRUE(m.loadShapeInverseDiagonal());
+    std::mt19937 rng(3);
+    HexapodData d;
+    const Pose centre = (Pose() << 10, -20, 400, 0.3, 0.4, -0.2).finished();
+    int compared = 0;
+    for (int t = 0; t < 100; ++t)
+    {
+        computeFeasibility(m, test::randomPoseNear(rng, centre, 150, 1.2), d);
+        if (d.singular)
+            continue;
+        for (int i = 0; i < 6; ++i)
+        {
+            const Vec6 r = d.Jinv.row(i).transpose();
+            Vec6 y = r;
+            y.head<3>() += Vec3(r.tail<3>()).cross(d.c);
+            const Vec6 ey = m.loadShapeInverse() * y;  // the full 6 x 6 product
+            const double v = std::sqrt(std::max(0.0, y.dot(ey)));
+            EXPECT_EQ(std::memcmp(&v, &d.v[i], sizeof v), 0) << "pose " << t << ", cable " << i;
+            for (int j = 0; j < 3; ++j)
+                EXPECT_EQ(std::memcmp(&ey[j], &d.Ey(j, i), sizeof(double)), 0) << "pose " << t << ", cable " << i;
+        }
+        ++compared;
+    }
+    EXPECT_GT(compared, 80);
+}
+
+TEST(SmallLu, FactorsAPermutationAndADeterminantToTheLastBitOfEigens)
+{
+    // Lu6 performs Eigen's PartialPivLU operations in Eigen's order: the same bits, whatever the pivoting (random
+    // matrices, ties of magnitude, a zero column, scaled rows as J's), and an inverse whose product with A is I
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1);
+    int compared = 0;
+    for (int t = 0; t < 400; ++t)
+    {
+        Mat6 a;
+        for (int j = 0; j < 6; ++j)
+            for (int i = 0; i < 6; ++i)
+                a(i, j) = u(rng);
+        if (t % 4 == 1)
+        {
+            a(1, 0) = 2;  // a tie of magnitude for the first pivot (the first of them is Eigen's)
+            a(3, 0) = -2;
+        }
+        if (t % 4 == 2)
+            a.bottomRows<3>() *= 1e3;  // moment rows in another unit
+        if (t % 16 == 3)
+            a.col(2).setZero();  // singular: a zero pivot, the factorization goes on as Eigen's does
+        const Eigen::PartialPivLU<Mat6> ref(a);
+        Lu6 lu;
+        lu.compute(a);
+        const Mat6 P = ref.permutationP() * Mat6::Identity();
+        for (int i = 0; i < 6; ++i)
+        {
+            EXPECT_EQ(P(i, lu.perm[static_cast<std::size_t>(i)]), 1.0) << "matrix " << t << ", row " << i;
+            for (int j = 0; j < 6; ++j)
+                EXPECT_EQ(std::memcmp(&lu.lu(i, j), &ref.matrixLU()(i, j), sizeof(double)), 0)
+                    << "matrix " << t << ", entry " << i << ", " << j << ": " << lu.lu(i, j) << " against "
+                    << ref.matrixLU()(i, j);
+        }
+        const double det = lu.determinant(), refDet = ref.determinant();
+        EXPECT_EQ(std::memcmp(&det, &refDet, sizeof(double)), 0) << "matrix " << t << ": " << det << " against " << refDet;
+        // the inverse: a column-by-column substitution with Eigen's factors, entry by entry the same bits
+        Mat6 x = P;
+        const Mat6 &f = ref.matrixLU();
+        for (int j = 0; j < 6; ++j)
+        {
+            for (int i = 1; i < 6; ++i)
+                for (int k = 0; k < i; ++k)
+                    x(i, j) -= f(i, k) * x(k, j);
+            for (int i = 5; i >= 0; --i)
+            {
+                for (int k = i + 1; k < 6; ++k)
+                    x(i, j) -= f(i, k) * x(k, j);
+                x(i, j) /= f(i, i);
+            }
+        }
+        const Mat6 inv = lu.inverse();
+        EXPECT_EQ(std::memcmp(inv.data(), x.data(), sizeof(Mat6)), 0) << "matrix " << t;
+        if (t % 16 != 3)
+        {
+            EXPECT_LT((a * lu.inverse() - Mat6::Identity()).cwiseAbs().maxCoeff(), 1e-8 * (1 + a.cwiseAbs().maxCoeff()))
+                << "matrix " << t;
+        }
+        ++compared;
+    }
+    EXPECT_EQ(compared, 400);
 }
 
 TEST(Feasibility, ConditionNumberIsTheExactOneNormOneOfTheScaledScrewJacobian)

@@ -29,7 +29,6 @@ namespace cablenav::model
         double detJ = 0;           ///< det J (user units)
         double rcondJ = 0;         ///< reciprocal 1-norm condition number of J with moment rows scaled
         bool singular = true;      ///< rcondJ < magic::singularRcond
-        Eigen::PartialPivLU<Mat6> lu;  ///< of J with its moment rows divided by the characteristic length
         Vec3 c;                    ///< load point in F1, p + R g
         Vec6 w0;                   ///< wrench ellipsoid centre in F1 (Eq. 20; plus contact, Eq. 22)
         /// B⁻¹ = J⁻¹ E⁻¹ J⁻ᵀ, the inverse shape of the tension ellipsoid (E⁻¹ in F1: Eq. 21; Minkowski bound, Eq. 23);

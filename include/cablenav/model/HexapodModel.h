@@ -72,6 +72,12 @@ namespace cablenav::model
         {
             return loadShapeInv_;
         }
+        /// \brief Whether E_load⁻¹ is diagonal (every entry off its diagonal exactly zero): then E_load⁻¹ y is its
+        /// diagonal times y, the same numbers as the full product for finite y.
+        bool loadShapeInverseDiagonal() const
+        {
+            return loadShapeInvDiagonal_;
+        }
         /// \brief E_contact⁻¹ in F1, zero without contact.
         const Mat6 &contactShapeInverse() const
         {
@@ -93,6 +99,7 @@ namespace cablenav::model
         Vec3 loadPoint_;
         std::optional<WrenchEllipsoid> contact_;
         Mat6 loadShapeInv_;
+        bool loadShapeInvDiagonal_ = false;
         Mat6 contactShapeInv_;
         double characteristicLength_;
     };
