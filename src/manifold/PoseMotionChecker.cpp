@@ -306,9 +306,10 @@ namespace cablenav::manifold
                                            const Eigen::Ref<const Eigen::VectorXd> &y1, bool scanAll, bool bounded) const
     {
         const unsigned int m = motion_.dimension();
-        const Eigen::VectorXd dy = motion_.difference(y0, y1);  // the short way round
-        Eigen::VectorXd y(m);
-        Eigen::Matrix<double, 6, Eigen::Dynamic> D(6, m);
+        // at most 6 motion coordinates: fixed-capacity storage, no heap per motion
+        const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> dy = motion_.difference(y0, y1);  // the short way round
+        Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> y(m);
+        Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> D(6, m);
         auto segment = [&](double t, Pose &q, Pose &dq) {
             y = y0.head(m) + t * dy;
             q = motion_.pose(y);

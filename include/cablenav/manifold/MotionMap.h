@@ -63,8 +63,9 @@ namespace cablenav::manifold
         void jacobian(const Eigen::Ref<const Eigen::VectorXd> &y, Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> D) const;
         /// \brief y of a pose (which should satisfy the motion constraint: see residual()); angles as given.
         Eigen::VectorXd coordinates(const Pose &q) const;
-        /// \brief y1 − y0 with the periodic coordinates wrapped to [-π, π): the motion the robot executes.
-        Eigen::VectorXd difference(const Eigen::Ref<const Eigen::VectorXd> &y0,
+        /// \brief y1 − y0 with the periodic coordinates wrapped to [-π, π): the motion the robot executes (at most
+        /// 6 coordinates: no heap).
+        Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> difference(const Eigen::Ref<const Eigen::VectorXd> &y0,
                                    const Eigen::Ref<const Eigen::VectorXd> &y1) const;
         /// \brief Residual of q with respect to the constraint (0 on it): the distance between q and q(y(q)).
         double residual(const Pose &q) const;
