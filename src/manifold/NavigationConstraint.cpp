@@ -176,9 +176,9 @@ namespace cablenav::manifold
         const unsigned int m = motion_.dimension();
         const auto y = x.head(m);
         out.setZero();
-        // up to 2 motion coordinates: the margins' directional derivatives along the columns of ∂q/∂y (one
-        // directional evaluation each); more: the full ∂μ/∂q (6 of them) times ∂q/∂y
-        const bool directional = m <= 2;
+        // fewer than 6 motion coordinates: the margins' directional derivatives along the columns of ∂q/∂y (one
+        // directional evaluation each); 6: the full ∂μ/∂q (6 of them) times ∂q/∂y
+        const bool directional = m < 6;
         if (feasibilityAt(motion_.pose(y), !directional).singular)
             return;
         motion_.jacobian(y, Dy_q_);
