@@ -110,10 +110,10 @@ namespace cablenav::manifold
         return y;
     }
 
-    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> MotionMap::difference(const Eigen::Ref<const Eigen::VectorXd> &y0,
-                                                                            const Eigen::Ref<const Eigen::VectorXd> &y1) const
+    MotionMap::Coordinates MotionMap::difference(const Eigen::Ref<const Eigen::VectorXd> &y0,
+                                                 const Eigen::Ref<const Eigen::VectorXd> &y1) const
     {
-        Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> d = y1.head(dim_) - y0.head(dim_);
+        Coordinates d = y1.head(dim_) - y0.head(dim_);
         for (int j : periodic_)
             d[j] = model::wrapAngle(d[j]);
         return d;

@@ -307,8 +307,8 @@ namespace cablenav::manifold
     {
         const unsigned int m = motion_.dimension();
         // at most 6 motion coordinates: fixed-capacity storage, no heap per motion
-        const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> dy = motion_.difference(y0, y1);  // the short way round
-        Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> y(m);
+        const MotionMap::Coordinates dy = motion_.difference(y0, y1);  // the short way round
+        MotionMap::Coordinates y(m);
         Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> D(6, m);
         auto segment = [&](double t, Pose &q, Pose &dq) {
             y = y0.head(m) + t * dy;

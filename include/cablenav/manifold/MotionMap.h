@@ -24,6 +24,8 @@ namespace cablenav::manifold
     class MotionMap
     {
     public:
+        /// motion coordinates y or their differences: at most 6, kept on the stack
+        using Coordinates = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
         enum class Kind
         {
             Free,
@@ -65,8 +67,7 @@ namespace cablenav::manifold
         Eigen::VectorXd coordinates(const Pose &q) const;
         /// \brief y1 − y0 with the periodic coordinates wrapped to [-π, π): the motion the robot executes (at most
         /// 6 coordinates: no heap).
-        Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> difference(const Eigen::Ref<const Eigen::VectorXd> &y0,
-                                   const Eigen::Ref<const Eigen::VectorXd> &y1) const;
+        Coordinates difference(const Eigen::Ref<const Eigen::VectorXd> &y0, const Eigen::Ref<const Eigen::VectorXd> &y1) const;
         /// \brief Residual of q with respect to the constraint (0 on it): the distance between q and q(y(q)).
         double residual(const Pose &q) const;
 
