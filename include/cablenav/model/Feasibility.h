@@ -2,8 +2,6 @@
 
 #include <array>
 
-#include <Eigen/LU>
-
 #include "cablenav/model/HexapodModel.h"
 #include "cablenav/model/Types.h"
 
